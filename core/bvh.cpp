@@ -128,8 +128,14 @@ void checkOrder(const std::string& order) {
     throw std::invalid_argument("rotation order \"" + order + "\": must use X, Y and Z once each");
 }
 
-// Recursive descent over "ROOT|JOINT name { OFFSET .. CHANNELS .. children }".
-void parseJoint(Tokens& t, BvhMotion& m, int parent, int line) {
+/// Deepest joint hierarchy accepted (the root is depth 1). Real skeletons are < 30 deep;
+/// the limit keeps the recursive descent below from overflowing the stack on a crafted file.
+constexpr int kMaxBvhDepth = 256;
+
+// Recursive descent over "ROOT|JOINT name { OFFSET .. CHANNELS .. children }"; `depth` of
+// this joint (root: 1) is at most kMaxBvhDepth.
+void parseJoint(Tokens& t, BvhMotion& m, int parent, int line, int depth) {
+  if (depth > kMaxBvhDepth) t.fail(line, "joint hierarchy deeper than " + std::to_string(kMaxBvhDepth));
   BvhJoint j;
   j.parent = parent;
   j.line = line;
@@ -161,7 +167,7 @@ void parseJoint(Tokens& t, BvhMotion& m, int parent, int line) {
     const Token k = t.next();
     if (k.text == "}") return;
     if (k.text == "JOINT") {
-      parseJoint(t, m, self, k.line);
+      parseJoint(t, m, self, k.line, depth + 1);
     } else if (k.text == "End") {
       t.expect("Site");
       t.expect("{");
@@ -342,7 +348,7 @@ BvhMotion parseBvh(std::istream& in, const std::string& src) {
   t.expect("HIERARCHY");
   const Token root = t.next();
   if (root.text != "ROOT") t.fail(root.line, "expected ROOT, found \"" + root.text + "\"");
-  parseJoint(t, m, -1, root.line);
+  parseJoint(t, m, -1, root.line, 1);
   if (!t.done()) {
     const Token extra = t.next();
     t.fail(extra.line, "expected MOTION after the root joint's closing \"}\", found \"" + extra.text +

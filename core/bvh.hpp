@@ -21,7 +21,8 @@
 //
 // Tolerated quirks: any whitespace (tabs after "Frames:"), numbers such as ".0083333",
 // joints with channels but no children and no End Site, position channels on any joint,
-// zero-length joints, any number of joints. Everything else that is malformed throws
+// zero-length joints, any number of joints (nested at most 256 deep, the root counting
+// as 1: deeper is an error, not a stack overflow). Everything else that is malformed throws
 // std::invalid_argument naming the line number and what was expected.
 #pragma once
 

@@ -205,3 +205,29 @@ TEST(Bvh, MalformedInputsGiveLineNumberedErrors) {
   expectError(replaceLine(ok, 21, "MOTIONS"), 25, "expected a MOTION section");
   expectError(replaceLine(ok, 15, "\tJOINTS Leg"), 15, "expected JOINT, End Site or \"}\"");
 }
+
+/// A chain of `depth` joints (ROOT + depth-1 nested JOINTs, one per line, then one line of
+/// closing braces per joint) with one Zrotation channel each, and one frame.
+std::string deepChain(int depth) {
+  std::string s = "HIERARCHY\nROOT j0 { OFFSET 0 0 0 CHANNELS 1 Zrotation\n";
+  for (int k = 1; k < depth; ++k) s += "JOINT j" + std::to_string(k) + " { OFFSET 0 1 0 CHANNELS 1 Zrotation\n";
+  for (int k = 0; k < depth; ++k) s += "}\n";
+  s += "MOTION\nFrames: 1\nFrame Time: 0.01\n";
+  for (int k = 0; k < depth; ++k) s += "1 ";
+  return s + "\n";
+}
+
+TEST(Bvh, HierarchyDepthIsLimitedTo256) {
+  {
+    std::istringstream in(deepChain(256));
+    const BvhMotion m = parseBvh(in, "t.bvh");
+    ASSERT_EQ(m.joints.size(), 256u);
+    EXPECT_EQ(m.joints[255].parent, 254);
+    EXPECT_EQ(m.num_channels, 256);
+  }
+  // Joint 257 (index 256) is on line 2 + 256 = 258.
+  expectError(deepChain(257), 258, "joint hierarchy deeper than 256");
+  // Regression: without the limit, a 10^5-deep chain (a 4 MB file) overflowed the stack in
+  // the recursive descent (a crash, not an error).
+  expectError(deepChain(100000), 258, "joint hierarchy deeper than 256");
+}
