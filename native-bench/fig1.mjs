@@ -1,32 +1,43 @@
 // Fig. 1 of the seed paper, reproduced: time of one dynamics step against the number of
 // humans, for ABA and Lagrange, with a least-squares line and R² per method.
 //
-//   node native-bench/fig1.mjs BENCH.json OUT.csv OUT.svg
+//   node native-bench/fig1.mjs BENCH.json OUT.csv OUT.svg [FIT.json]
 //
 // BENCH.json is Google Benchmark's --benchmark_format=json output of the cases named
-// "Fig1/<method>/<K>" (K = humans). Writes the CSV (method,humans,dof,ns) and an SVG.
+// "Fig1/<method>/<K>" (K = humans; native-bench/bench_scaling.cpp). With repetitions the
+// median aggregate is used, else the single run. Time = CPU time of one call (the machine
+// is shared: CPU time leaves out the time other processes hold the core). Writes the CSV
+// (method,humans,dof,ns_per_step,ns_per_human), the SVG, and optionally the fit as JSON;
+// prints per method: slope [ns/human], intercept [ns], R², and the per-human cost at the
+// largest K against the smallest (K = 1000 vs K = 1 in the full run).
 import fs from 'node:fs';
 
-const [, , benchJson, outCsv, outSvg] = process.argv;
+const [, , benchJson, outCsv, outSvg, outFit] = process.argv;
 if (!benchJson || !outCsv || !outSvg) {
-  console.error('usage: node native-bench/fig1.mjs BENCH.json OUT.csv OUT.svg');
+  console.error('usage: node native-bench/fig1.mjs BENCH.json OUT.csv OUT.svg [FIT.json]');
   process.exit(2);
 }
 const bench = JSON.parse(fs.readFileSync(benchJson, 'utf8'));
+const all = (bench.benchmarks ?? []).filter((b) => !b.error_occurred);
+const errors = (bench.benchmarks ?? []).filter((b) => b.error_occurred);
+for (const b of errors) console.error(`${b.name}: ${b.error_message}`);
+const hasMedian = all.some((b) => b.run_type === 'aggregate' && b.aggregate_name === 'median');
 const rows = [];
-for (const b of bench.benchmarks ?? []) {
-  const m = /^Fig1\/(\w+)\/(\d+)/.exec(b.name);
-  if (!m || b.run_type === 'aggregate') continue;
+for (const b of all) {
+  const m = /^Fig1\/(\w+)\/(\d+)/.exec(b.run_name ?? b.name);
+  if (!m) continue;
+  if (hasMedian ? !(b.run_type === 'aggregate' && b.aggregate_name === 'median') : b.run_type === 'aggregate') continue;
   const scale = { ns: 1, us: 1e3, ms: 1e6, s: 1e9 }[b.time_unit ?? 'ns'];
-  rows.push({ method: m[1], humans: Number(m[2]), ns: b.real_time * scale });
+  rows.push({ method: m[1], humans: Number(m[2]), ns: b.cpu_time * scale });
 }
 if (rows.length === 0) {
   console.error(`${benchJson}: no "Fig1/<method>/<K>" benchmark entries`);
   process.exit(2);
 }
+if (errors.length) process.exitCode = 1;
 rows.sort((a, b) => a.method.localeCompare(b.method) || a.humans - b.humans);
-fs.writeFileSync(outCsv, 'method,humans,dof,ns_per_step\n' +
-  rows.map((r) => `${r.method},${r.humans},${39 * r.humans},${r.ns.toFixed(1)}`).join('\n') + '\n');
+fs.writeFileSync(outCsv, 'method,humans,dof,ns_per_step,ns_per_human\n' +
+  rows.map((r) => `${r.method},${r.humans},${39 * r.humans},${r.ns.toFixed(1)},${(r.ns / r.humans).toFixed(1)}`).join('\n') + '\n');
 
 /** Least-squares y = a + b x and its coefficient of determination. */
 function fit(points) {
@@ -62,6 +73,7 @@ for (let i = 0; i <= 5; ++i) {
 svg += `<text x="${(L + W - R) / 2}" y="${H - 10}" text-anchor="middle">humans (39 DOF each)</text>`;
 svg += `<text x="16" y="${(T + H - B) / 2}" transform="rotate(-90 16 ${(T + H - B) / 2})" text-anchor="middle">one dynamics step [µs]</text>\n`;
 const summary = [];
+const fits = {};
 methods.forEach((m, k) => {
   const pts = rows.filter((r) => r.method === m).map((r) => ({ x: r.humans, y: r.ns / 1e3 }));
   const f = fit(pts);
@@ -69,8 +81,14 @@ methods.forEach((m, k) => {
   svg += `<line x1="${X(0)}" y1="${Y(f.a)}" x2="${X(xmax)}" y2="${Y(f.a + f.b * xmax)}" stroke="${c}" stroke-dasharray="4 3"/>\n`;
   for (const p of pts) svg += `<circle cx="${X(p.x)}" cy="${Y(p.y)}" r="3.5" fill="${c}"/>`;
   svg += `\n<text x="${L + 12}" y="${T + 16 + 18 * k}" fill="${c}">${m}: ${(f.b * 1e3).toFixed(0)} ns/human ${f.a < 0 ? '−' : '+'} ${Math.abs(f.a * 1e3).toFixed(0)} ns, R² = ${f.r2.toFixed(4)}</text>\n`;
-  summary.push(`${m}: slope ${(f.b * 1e3).toFixed(1)} ns/human, intercept ${(f.a * 1e3).toFixed(1)} ns, R^2 = ${f.r2.toFixed(5)}`);
+  const lo = pts[0], hi = pts[pts.length - 1];
+  const growth = (hi.y / hi.x) / (lo.y / lo.x);
+  fits[m] = { slope_ns_per_human: f.b * 1e3, intercept_ns: f.a * 1e3, r2: f.r2, k_min: lo.x, k_max: hi.x,
+    ns_per_human_k_min: (lo.y / lo.x) * 1e3, ns_per_human_k_max: (hi.y / hi.x) * 1e3, per_human_ratio: growth };
+  summary.push(`${m}: slope ${(f.b * 1e3).toFixed(1)} ns/human, intercept ${(f.a * 1e3).toFixed(1)} ns, R^2 = ${f.r2.toFixed(5)}, ` +
+    `per human ${(hi.y / hi.x * 1e3).toFixed(1)} ns at K=${hi.x} vs ${(lo.y / lo.x * 1e3).toFixed(1)} ns at K=${lo.x}: ${growth.toFixed(3)}x`);
 });
 svg += '</svg>\n';
 fs.writeFileSync(outSvg, svg);
+if (outFit) fs.writeFileSync(outFit, JSON.stringify(fits, null, 2) + '\n');
 console.log(summary.join('\n'));
