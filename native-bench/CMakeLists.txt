@@ -13,13 +13,19 @@ set(ANTHRODYN_PEER_SOURCES
 set(ANTHRODYN_PEER_LIBS "")
 set(ANTHRODYN_PEER_DEFS "")
 set(ANTHRODYN_PEERS_FOUND "")
+option(ANTHRODYN_BENCH_PEERS "Look for the peer engines (MuJoCo, DART, Bullet) for Peers/ benchmarks" ON)
+if(NOT ANTHRODYN_BENCH_PEERS)
+  message(STATUS "ANTHRODYN_BENCH_PEERS=OFF: peer engines not searched")
+endif()
 
 # MuJoCo: library + header. (Debian's libmujoco-dev 2.2.2 also ships mujocoConfig.cmake, but its
 # mujoco::mujoco target lists include directories that package does not install, e.g.
 # /usr/include/libqhull_r/, which makes the generate step fail: not used.)
-find_library(ANTHRODYN_MUJOCO_LIB mujoco)
-find_path(ANTHRODYN_MUJOCO_INC mujoco/mujoco.h)
-if(ANTHRODYN_MUJOCO_LIB AND ANTHRODYN_MUJOCO_INC)
+if(ANTHRODYN_BENCH_PEERS)
+  find_library(ANTHRODYN_MUJOCO_LIB mujoco)
+  find_path(ANTHRODYN_MUJOCO_INC mujoco/mujoco.h)
+endif()
+if(ANTHRODYN_BENCH_PEERS AND ANTHRODYN_MUJOCO_LIB AND ANTHRODYN_MUJOCO_INC)
   add_library(anthrodyn_peer_mujoco INTERFACE)
   target_link_libraries(anthrodyn_peer_mujoco INTERFACE ${ANTHRODYN_MUJOCO_LIB})
   target_include_directories(anthrodyn_peer_mujoco SYSTEM INTERFACE ${ANTHRODYN_MUJOCO_INC})
@@ -35,8 +41,10 @@ else()
 endif()
 
 # DART 6 with its URDF loader.
-find_package(DART 6 QUIET CONFIG COMPONENTS utils-urdf)
-if(DART_FOUND)
+if(ANTHRODYN_BENCH_PEERS)
+  find_package(DART 6 QUIET CONFIG COMPONENTS utils-urdf)
+endif()
+if(ANTHRODYN_BENCH_PEERS AND DART_FOUND)
   message(STATUS "Peer DART ${DART_VERSION} found: Peers/DART benchmarks enabled")
   list(APPEND ANTHRODYN_PEER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/peers/peer_dart.cpp)
   # The DART calls are compiled without anthrodyn's -march=x86-64-v3 (it is PUBLIC on
@@ -54,10 +62,10 @@ endif()
 # Bullet: the double-precision build (pkg-config bullet-float64, -DBT_USE_DOUBLE_PRECISION);
 # single precision cannot reach the 1e-6 agreement the benchmarks require, so it is not used.
 find_package(PkgConfig QUIET)
-if(PKG_CONFIG_FOUND)
+if(ANTHRODYN_BENCH_PEERS AND PKG_CONFIG_FOUND)
   pkg_check_modules(ANTHRODYN_BULLET QUIET IMPORTED_TARGET bullet-float64)
 endif()
-if(ANTHRODYN_BULLET_FOUND)
+if(ANTHRODYN_BENCH_PEERS AND ANTHRODYN_BULLET_FOUND)
   message(STATUS "Peer Bullet ${ANTHRODYN_BULLET_VERSION} (double) found: Peers/Bullet benchmarks enabled")
   list(APPEND ANTHRODYN_PEER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/peers/peer_bullet.cpp)
   list(APPEND ANTHRODYN_PEER_LIBS PkgConfig::ANTHRODYN_BULLET)

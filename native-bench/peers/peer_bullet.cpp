@@ -130,6 +130,10 @@ class BulletInstance : public Instance {
   void forward() override {
     mb_->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, r_, v_, m_, false, false, false);
   }
+  void call() override {
+    loadPositions();  // Bullet's joint rotations (see the header comment)
+    forward();
+  }
   VecX accelerations() override {
     const Model& m = ours_;
     const btScalar* out = &r_[mb_->getNumDofs()];  // Bullet's layout: [6 base; joint dofs]
@@ -172,8 +176,7 @@ void BM_Bullet(benchmark::State& state, bool floating) {
     return;
   }
   for (auto _ : state) {
-    bullet.loadPositions();  // Bullet's joint rotations (see the header comment)
-    bullet.forward();
+    bullet.call();
     benchmark::ClobberMemory();
   }
   state.counters["nv"] = problem().model(floating).nv;

@@ -58,8 +58,12 @@ class Instance {
   virtual ~Instance() = default;
   /// Set (q, v, tau) given in our URDF model's coordinates.
   virtual void setState(const State& s) = 0;
-  /// The forward-dynamics call that is timed.
+  /// Forward dynamics at the state last set.
   virtual void forward() = 0;
+  /// The timed call: forward() plus whatever the engine must redo so that it does not
+  /// reuse results cached from the previous call (DART: lazy kinematics; Bullet: joint
+  /// rotations computed in setJointPos). Ours computes everything from q in aba().
+  virtual void call() { forward(); }
   /// Accelerations of the last forward(), converted to our URDF model's v convention.
   virtual VecX accelerations() = 0;
 };

@@ -76,6 +76,10 @@ class DartInstance : public Instance {
   }
   void loadState() { skel_.setPositionsVelocities(q_.data(), v_.data()); }
   void forward() override { skel_.computeForwardDynamics(); }
+  void call() override {
+    loadState();  // invalidate DART's cached kinematics (see the header comment)
+    forward();
+  }
   VecX accelerations() override {
     skel_.accelerations(a_.data());
     VecX a = VecX::Zero(ours_.nv);
@@ -107,8 +111,7 @@ void BM_Dart(benchmark::State& state, bool floating) {
     return;
   }
   for (auto _ : state) {
-    dart.loadState();  // invalidate DART's cached kinematics (see the header comment)
-    dart.forward();
+    dart.call();
     benchmark::ClobberMemory();
   }
   state.counters["nv"] = problem().model(floating).nv;

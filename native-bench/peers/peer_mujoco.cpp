@@ -218,7 +218,7 @@ void BM_Mujoco(benchmark::State& state, bool floating, bool step) {
     if (step)
       mj.step();
     else
-      mj.forward();
+      mj.call();
     benchmark::ClobberMemory();
   }
   state.counters["nv"] = problem().model(floating).nv;
