@@ -148,18 +148,22 @@ class LagrangeDynamics {
   std::vector<MatS> F_;       ///< nbodies: 6 x nv_i torque-force basis
   std::vector<MatS> C_;       ///< nbodies: 6 x m_i constraint-force basis [T, F columns of prescribed DOFs]
   std::vector<int> nT_;       ///< nbodies: number of T columns (6 - nv_i)
+  std::vector<int> nP_;       ///< nbodies: number of prescribed DOFs of the joint
+  std::vector<int> dof_body_; ///< nv: body whose joint owns the DOF
+  bool basis_dirty_ = true;   ///< prescriptions changed: rebuild every C_i at the next assembly
   std::vector<VecS> r_;       ///< nbodies: m_i right-hand side (no stabilisation)
   std::vector<VecS> perr_;    ///< nbodies: m_i position error of the rows (maximal path; 0 for prescribed rows)
   std::vector<VecS> verr_;    ///< nbodies: m_i velocity error of the rows (maximal path)
   std::vector<Force> fknown_; ///< nbodies: applied forces (fext, actuation, -v x* I v)
   // ---- Baraff factorisation (factor) --------------------------------------------------------
-  std::vector<Mat6> D_;     ///< nbodies: body pivot block M_i + sum K Nc^-1 K^T
-  std::vector<Mat6> Dinv_;  ///< nbodies: D_i^-1 (from its Cholesky factor)
-  std::vector<MatS> Jb_;             ///< nbodies: D_i^-1 C_i (6 x m_i)
-  std::vector<MatS> K_;              ///< nbodies: Xup_i^T C_i (6 x m_i): the rows seen from the parent
-  std::vector<MatD> Ninv_;           ///< nbodies: Nc^-1, Nc = C^T D^-1 C = -(joint pivot block), m_i x m_i
-  using MatC6 = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 6, 6>;
-  std::vector<MatC6> Jc_;            ///< nbodies: Nc^-1 K^T (m_i x 6)
+  std::vector<Mat6> D_;     ///< nbodies: body pivot block M_i + sum K Nc^-1 K^T (non-leaves)
+  std::vector<Mat6> Dinv_;  ///< nbodies: D_i^-1 (block inverse; leaves: once, in the constructor)
+  std::vector<Mat3> Ainv_;  ///< nbodies: inverse of D_i's angular block A
+  std::vector<Mat3> W_;     ///< nbodies: A^-1 B (B: D_i's angular-linear block)
+  std::vector<Mat3> Sl_;    ///< nbodies: Schur complement D_ll - B^T A^-1 B = ((D^-1)_ll)^-1
+  std::vector<Mat6> Ninv_;  ///< nbodies: Nc^-1 (top-left m_i x m_i), Nc = C^T D^-1 C = -(joint pivot block)
+  std::vector<char> leaf_;        ///< nbodies: no children (D_i = M_i at every call)
+  std::vector<char> rotational_;  ///< nbodies: C = [0 Ca; 1 0] (all but prismatic and free joints)
   bool baumgarte_tree_ = false;           ///< joint rows carry Baumgarte terms (maximal path)
   // ---- solution vectors ----------------------------------------------------------------------
   VecX xb_;  ///< 6 nbodies: body accelerations a_i (with gravity offset) at 6 i

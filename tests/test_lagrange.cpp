@@ -209,6 +209,83 @@ TEST(Lagrange, PrescribedDofsMeetTargetsAndRneaGivesTheirTorques) {
   EXPECT_LT(relDiff(lag.forwardDynamics(model, q, v, tau), aba(model, d, q, v, tau)), 1e-9);
 }
 
+// The constraint bases: duality with S for every joint type at random q, and the layout
+// the factorisation relies on for rotational joints (linear rows [0; 1] first, then
+// purely rotational columns).
+TEST(Lagrange, JointForceBasesAreDualWithLinearRowsFirst) {
+  std::mt19937 rng(41);
+  const Joint joints[] = {Joint::fixed(),
+                          Joint::revolute(Vec3(0.3, -0.5, 0.8)),
+                          Joint::revolute(-Vec3::UnitY()),
+                          Joint::prismatic(Vec3(1.0, 2.0, -0.5)),
+                          Joint::universal(-Vec3::UnitY(), Vec3::UnitX()),
+                          Joint::universal(Vec3(1, 1, 0), Vec3(0, 0.2, 1)),
+                          Joint::euler("yxz"),
+                          Joint::euler(Vec3(1, 0, 0.3), Vec3(0, 1, 0), Vec3(0.2, 0, 1)),
+                          Joint::spherical(),
+                          Joint::free()};
+  for (const Joint& J : joints) {
+    for (int trial = 0; trial < 5; ++trial) {
+      std::vector<double> q(J.nq), qd(J.nv, 0.0), lo(J.nq, -1.2), hi(J.nq, 1.2);
+      J.random(rng, lo.data(), hi.data(), q.data());
+      MatS S, F, T;
+      Vec6 cJ;
+      J.motion(q.data(), qd.data(), S, cJ);
+      jointForceBases(J, S, F, T);
+      const char* name = jointTypeName(J.type);
+      ASSERT_EQ(F.cols(), J.nv) << name;
+      ASSERT_EQ(T.cols(), 6 - J.nv) << name;
+      if (J.nv > 0) EXPECT_LT((S.transpose() * F - MatX::Identity(J.nv, J.nv)).norm(), 1e-12) << name;
+      if (J.nv > 0 && J.nv < 6) EXPECT_LT((T.transpose() * S).norm(), 1e-12) << name;
+      Mat6 FT;
+      FT.leftCols(J.nv) = F;
+      FT.rightCols(6 - J.nv) = T;
+      EXPECT_GT(std::abs(FT.determinant()), 1e-6) << name;  // together a basis of force space
+      const bool rotational = J.type != JointType::Prismatic && J.type != JointType::Free;
+      if (!rotational) continue;
+      Eigen::Matrix<double, 6, 3> lin = Eigen::Matrix<double, 6, 3>::Zero();
+      lin.bottomRows<3>().setIdentity();
+      EXPECT_EQ(T.leftCols<3>(), lin) << name;
+      EXPECT_EQ(T.rightCols(T.cols() - 3).bottomRows<3>().norm(), 0.0) << name;
+    }
+  }
+}
+
+// Prescriptions change between calls (the bases are rebuilt only then) and the S(q)-dependent
+// F columns of prescribed universal and Euler DOFs follow q at every call.
+TEST(Lagrange, PrescriptionChangesBetweenCallsOnTheHuman) {
+  std::mt19937 rng(43);
+  const Model model = buildHuman(HumanParams{});
+  Data d(model);
+  LagrangeDynamics lag(model);
+  const int wrist = model.dofIndex("r_wrist_radial_deviation"), shoulder = model.dofIndex("r_shoulder_rotation");
+  const int knee = model.dofIndex("l_knee_flexion");
+  ASSERT_GE(wrist, 0);
+  ASSERT_GE(shoulder, 0);
+  ASSERT_GE(knee, 0);
+  for (int step = 0; step < 6; ++step) {
+    const VecX q = model.randomConfiguration(rng);
+    const VecX v = test::randomVector(rng, model.nv);
+    const VecX tau = test::randomVector(rng, model.nv, 10.0);
+    if (step == 1) {
+      lag.prescribeAcceleration(wrist, 0.5);
+      lag.prescribeAcceleration(shoulder, -1.5);
+      lag.prescribeAcceleration(knee, 2.0);
+    }
+    if (step == 3) lag.releaseDof(shoulder);
+    if (step == 5) lag.releaseAllDofs();
+    const VecX a = lag.forwardDynamics(model, q, v, tau);
+    if (lag.isPrescribed(wrist)) EXPECT_NEAR(a[wrist], 0.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    if (lag.isPrescribed(shoulder)) EXPECT_NEAR(a[shoulder], -1.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    if (lag.isPrescribed(knee)) EXPECT_NEAR(a[knee], 2.0, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    if (step == 0 || step == 5) {
+      EXPECT_LT(relDiff(a, aba(model, d, q, v, tau)), 1e-9) << "step " << step;
+    } else {
+      EXPECT_LT(relDiff(rnea(model, d, q, v, a), lag.jointTorques()), 1e-8) << "step " << step;
+    }
+  }
+}
+
 // ---- closed loops (Faure) vs a dense KKT solve -------------------------------------------------
 
 TEST(Lagrange, FourBarMatchesDenseKkt) {
