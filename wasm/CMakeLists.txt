@@ -58,3 +58,34 @@ target_link_options(anthrodyn_wasm PRIVATE
   -sALLOW_MEMORY_GROWTH=1
   -sINITIAL_MEMORY=33554432
   -sFILESYSTEM=0)
+
+# The portable benchmark harness (issue 7; native-bench/portable/bench.cpp, run by
+# scripts/bench.sh): the same core library and flags as the module above (-O3,
+# -fwasm-exceptions, no pthreads), as a plain Node program (ENVIRONMENT=node, not
+# MODULARIZE): `node anthrodyn_portable_bench.js [--quick]`. Not part of `all`.
+# anthrodyn_portable_bench_simd: the same with the core recompiled with -msimd128 (WASM
+# SIMD: LLVM auto-vectorisation; Eigen 3.4.0 has no WASM SIMD packet path), to see what
+# 128-bit SIMD buys; the module itself stays scalar.
+# The repository's package.json says "type": "module"; this CommonJS program needs the
+# build directory to say otherwise (anthrodyn.mjs is an ES module by its suffix either way).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/package.json "{ \"type\": \"commonjs\" }\n")
+set(_bench_link_flags ${ANTHRODYN_WASM_FLAGS} -O3 -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1
+    -sINITIAL_MEMORY=33554432 -sMAXIMUM_MEMORY=2147483648 -sEXIT_RUNTIME=1
+    # The .wasm embedded in the .js: Node >= 18 has fetch(), which Emscripten 3.1.6 then
+    # tries on the .wasm file path and fails; an embedded binary is never fetched.
+    -sSINGLE_FILE=1)
+add_executable(anthrodyn_portable_bench EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
+target_link_libraries(anthrodyn_portable_bench PRIVATE anthrodyn_core_wasm)
+target_compile_options(anthrodyn_portable_bench PRIVATE ${ANTHRODYN_WARNINGS})
+set_target_properties(anthrodyn_portable_bench PROPERTIES SUFFIX ".js")
+target_link_options(anthrodyn_portable_bench PRIVATE ${_bench_link_flags})
+
+add_library(anthrodyn_core_wasm_simd STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
+target_include_directories(anthrodyn_core_wasm_simd PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(anthrodyn_core_wasm_simd SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
+target_compile_options(anthrodyn_core_wasm_simd PUBLIC ${ANTHRODYN_WASM_FLAGS} -msimd128)
+add_executable(anthrodyn_portable_bench_simd EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
+target_link_libraries(anthrodyn_portable_bench_simd PRIVATE anthrodyn_core_wasm_simd)
+target_compile_options(anthrodyn_portable_bench_simd PRIVATE ${ANTHRODYN_WARNINGS})
+set_target_properties(anthrodyn_portable_bench_simd PROPERTIES SUFFIX ".js")
+target_link_options(anthrodyn_portable_bench_simd PRIVATE ${_bench_link_flags} -msimd128)

@@ -9,7 +9,8 @@
 //   {"label":"native","case":"ABA","K":10,"dof":390,"ns":12345.6,"min_ns":...,"wall_ns":...,
 //    "batches":15,"calls":64,"out0":...}
 // ns = median over `batches` batches of the CPU time of one call (each batch = `calls`
-// consecutive calls, `calls` chosen so a batch takes >= 20 ms, 2 ms with --quick); min_ns =
+// consecutive calls, `calls` chosen so a batch takes >= 20 ms, 2 ms with --quick, after a
+// warm-up of 0.2 s, 0.02 s with --quick); min_ns =
 // the fastest batch; wall_ns = median wall time. CPU time because the machine is shared:
 // natively CLOCK_PROCESS_CPUTIME_ID, under Node process.cpuUsage() (user + system of the
 // whole Node process, so it includes V8's background compile threads; the median leaves
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
   }
   if (quick && humans.size() == 3 && humans[2] == 100) humans = {1, 10};
   const double batch_s = quick ? 0.002 : 0.020;
+  const double warmup_s = quick ? 0.02 : 0.2;
   const int batches = quick ? 3 : 15;
 
   int failures = 0;
@@ -104,8 +106,13 @@ int main(int argc, char** argv) {
     for (int K : humans) {
       try {
         auto c = anthrodyn::bench::makeCase(name, K);
-        c->run();  // warm-up (first-touch of every buffer) and the reference output
+        c->run();  // first touch of every buffer, and the reference output
         const double out0 = c->out()[0];
+        // Warm-up for warmup_s of wall time: under Node, V8 first runs the module's baseline
+        // (Liftoff) code and recompiles hot functions optimised (TurboFan) on background
+        // threads, whose CPU time process.cpuUsage() counts; the batches time the optimised code.
+        for (const auto w0 = std::chrono::steady_clock::now(); seconds(std::chrono::steady_clock::now() - w0) < warmup_s;)
+          c->run();
         long calls = 1;
         for (;;) {  // calibrate: double the batch until it lasts batch_s
           const double t = timeBatch(*c, calls).cpu;

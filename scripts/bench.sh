@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# Scaling benchmarks, Fig. 1 and WASM against native (issue 7; docs/benchmarks.md).
+#
+#   scripts/bench.sh [--quick] [--out DIR]
+#
+# 1. builds the native Release benchmarks (build-bench/: anthrodyn_bench + the portable
+#    harness native-bench/portable/bench.cpp against the same core library and flags) and,
+#    if emscripten is installed, the portable harness as WebAssembly (build-wasm-bench/:
+#    scalar, and -msimd128 unless BENCH_SIMD=0);
+# 2. runs the Google Benchmark cases Fig1/* and Scale/* (native-bench/bench_scaling.cpp) ->
+#    DIR/bench.json; native-bench/fig1.mjs -> DIR/fig1.csv, DIR/fig1.svg, DIR/fig1_fit.json;
+# 3. runs the portable harness natively and under Node -> DIR/portable_*.jsonl;
+# 4. writes DIR/summary.md (machine, load, fit, ratios, wasm/native table) and prints it.
+#
+# --quick: K <= 10, --benchmark_min_time=0.01, short portable batches: a smoke run for CI
+# that finishes in well under a minute once built (the builds are not counted; the run
+# time is printed). No timing is asserted anywhere: the exit status is non-zero only if a
+# case fails (throws, errors) or a tool is missing.
+# Default DIR = build-bench/results. JOBS (default 2) = build parallelism.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+QUICK=0
+OUT=build-bench/results
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) QUICK=1 ;;
+    --out) OUT=${2:?--out needs a directory}; shift ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    *) echo "usage: scripts/bench.sh [--quick] [--out DIR]" >&2; exit 2 ;;
+  esac
+  shift
+done
+JOBS=${JOBS:-2}
+export NODE_PATH=${NODE_PATH:-/usr/share/nodejs}   # Debian's emscripten needs its node modules
+stage() { printf '\n---- bench: %s (%s)\n' "$1" "$(date -u +%H:%M:%S)"; }
+LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
+mkdir -p "$OUT"
+OUT=$(cd "$OUT" && pwd)
+
+# ---- builds (not part of the timed run) -----------------------------------------------
+stage "native build (build-bench/, Release)"
+if [ ! -f build-bench/CMakeCache.txt ]; then
+  cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_BUILD_TESTS=OFF >/dev/null
+fi
+cmake --build build-bench -j"$JOBS" --target anthrodyn_core
+# Flags the project gives native code (top-level CMakeLists.txt: -O3 -DNDEBUG, and
+# -march=x86-64-v3 when ANTHRODYN_NATIVE_ARCH) for the binaries compiled here directly.
+NATIVE_FLAGS=(-std=c++17 -O3 -DNDEBUG)
+if grep -q '^ANTHRODYN_NATIVE_ARCH:BOOL=ON' build-bench/CMakeCache.txt; then NATIVE_FLAGS+=(-march=x86-64-v3); fi
+NATIVE_LIBS=()
+if ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1 && grep -q '^TINYXML2_LIBRARY:FILEPATH=/' build-bench/CMakeCache.txt; then
+  NATIVE_LIBS+=(-ltinyxml2)
+fi
+CORE_LIB=build-bench/core/libanthrodyn_core.a
+BENCH_BIN=build-bench/native-bench/anthrodyn_bench
+if ! cmake --build build-bench -j"$JOBS" --target anthrodyn_bench; then
+  # anthrodyn_bench also holds other benchmark files (peer engines, ...): if one of them
+  # does not build, the scaling cases still run, from a binary of bench_scaling.cpp alone.
+  BENCH_BIN=build-bench/anthrodyn_scaling_bench
+  echo "bench: target anthrodyn_bench failed to build (see above); using $BENCH_BIN (native-bench/bench_scaling.cpp alone)"
+  if [ ! -x "$BENCH_BIN" ] || [ "$CORE_LIB" -nt "$BENCH_BIN" ] || [ native-bench/bench_scaling.cpp -nt "$BENCH_BIN" ] || \
+     [ native-bench/portable/cases.hpp -nt "$BENCH_BIN" ]; then
+    c++ "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/bench_scaling.cpp "$CORE_LIB" \
+      "${NATIVE_LIBS[@]}" -lbenchmark_main -lbenchmark -pthread -o "$BENCH_BIN"
+  fi
+fi
+[ -x "$BENCH_BIN" ] || { echo "bench: $BENCH_BIN was not built (Google Benchmark missing?)" >&2; exit 1; }
+
+# The portable harness natively: one translation unit, the same flags, the same core library.
+PORTABLE_NATIVE=build-bench/anthrodyn_portable_bench
+if [ ! -x "$PORTABLE_NATIVE" ] || [ "$CORE_LIB" -nt "$PORTABLE_NATIVE" ] || \
+   [ native-bench/portable/bench.cpp -nt "$PORTABLE_NATIVE" ] || [ native-bench/portable/cases.hpp -nt "$PORTABLE_NATIVE" ]; then
+  echo "c++ ${NATIVE_FLAGS[*]} native-bench/portable/bench.cpp -> $PORTABLE_NATIVE"
+  c++ "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/portable/bench.cpp "$CORE_LIB" "${NATIVE_LIBS[@]}" \
+    -o "$PORTABLE_NATIVE"
+fi
+
+WASM=0
+if command -v emcmake >/dev/null && command -v emcc >/dev/null && command -v node >/dev/null; then
+  stage "wasm build (build-wasm-bench/, emscripten, -O3)"
+  if [ ! -f build-wasm-bench/CMakeCache.txt ]; then
+    json_dir=$(dirname "$(dpkg -L nlohmann-json3-dev 2>/dev/null | grep 'nlohmann_jsonConfig.cmake$' | head -1)")
+    emcmake cmake -S . -B build-wasm-bench -DCMAKE_BUILD_TYPE=Release \
+      -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
+  fi
+  wasm_targets=(anthrodyn_portable_bench)
+  if [ "${BENCH_SIMD:-1}" != 0 ]; then wasm_targets+=(anthrodyn_portable_bench_simd); fi
+  cmake --build build-wasm-bench -j"$JOBS" --target "${wasm_targets[@]}"
+  WASM=1
+else
+  echo "bench: emscripten (emcmake/emcc) or node not found: the WASM part is skipped"
+fi
+
+# ---- the run ------------------------------------------------------------------------------
+RUN_START=$(date +%s.%N)
+fail=0
+if [ "$QUICK" = 1 ]; then
+  GB_ARGS=(--benchmark_filter='^(Fig1|Scale)/[^/]+/(1|2|5|10)$' --benchmark_min_time=0.01)
+  PORTABLE_ARGS=(--quick)
+else
+  GB_ARGS=(--benchmark_filter='^(Fig1|Scale)/' --benchmark_repetitions=3 --benchmark_report_aggregates_only=true)
+  PORTABLE_ARGS=()
+fi
+stage "Google Benchmark: ${GB_ARGS[*]}"
+"$BENCH_BIN" "${GB_ARGS[@]}" --benchmark_out="$OUT/bench.json" --benchmark_out_format=json || fail=1
+
+stage "Fig. 1 (native-bench/fig1.mjs)"
+node native-bench/fig1.mjs "$OUT/bench.json" "$OUT/fig1.csv" "$OUT/fig1.svg" "$OUT/fig1_fit.json" || fail=1
+
+stage "portable harness, native"
+"$PORTABLE_NATIVE" "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_native.jsonl" || fail=1
+rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_simd.jsonl"
+if [ "$WASM" = 1 ]; then
+  stage "portable harness, WebAssembly under Node $(node --version)"
+  node build-wasm-bench/wasm/anthrodyn_portable_bench.js "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_wasm.jsonl" || fail=1
+  if [ -f build-wasm-bench/wasm/anthrodyn_portable_bench_simd.js ] && [ "${BENCH_SIMD:-1}" != 0 ]; then
+    stage "portable harness, WebAssembly -msimd128"
+    node build-wasm-bench/wasm/anthrodyn_portable_bench_simd.js "${PORTABLE_ARGS[@]}" --label wasm_simd128 \
+      | tee "$OUT/portable_wasm_simd.jsonl" || fail=1
+  fi
+fi
+RUN_S=$(awk -v a="$RUN_START" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+
+stage "summary -> $OUT/summary.md"
+MACHINE_CPU=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
+export BENCH_CPU="$MACHINE_CPU" BENCH_CORES="$(nproc)" BENCH_LOAD_START="$LOAD_START" \
+  BENCH_LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)" BENCH_RUN_S="$RUN_S" BENCH_QUICK="$QUICK" \
+  BENCH_NATIVE_FLAGS="${NATIVE_FLAGS[*]}" BENCH_CXX="$(c++ --version | head -1)" \
+  BENCH_EMCC="$( [ "$WASM" = 1 ] && emcc --version 2>/dev/null | head -1 || echo none)" \
+  BENCH_NODE="$(node --version)" BENCH_COMMIT="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(
+    n=$(git status --porcelain -- core 2>/dev/null | wc -l); [ "$n" -gt 0 ] && echo " + $n uncommitted core/ change(s) in the work tree")"
+node native-bench/portable/summary.mjs "$OUT" || fail=1
+printf '\nbench: run took %.1f s (builds excluded); results in %s\n' "$RUN_S" "$OUT"
+if [ "$fail" != 0 ]; then echo "bench: some case failed (see above)" >&2; exit 1; fi
