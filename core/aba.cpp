@@ -3,77 +3,45 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/aba_steps.hpp"
 #include "core/kinematics.hpp"
 
 namespace anthrodyn {
 
 namespace {
 
-// The per-joint steps of passes 2 and 3 with the joint's DOF count N known at compile
-// time (N = 1, 2, 3, 6): fixed-size Eigen products on views of the Data workspace
-// (S, U: 6 x N; Dinv: N x N; u: N -- all stored contiguously, column-major).
-template <int N>
-using Mat6N = Eigen::Matrix<double, 6, N>;
-template <int N>
-using MatNN = Eigen::Matrix<double, N, N>;
-template <int N>
-using VecN = Eigen::Matrix<double, N, 1>;
+using detail::Mat6N;
+using detail::MatNN;
+using detail::VecN;
 
-// D^-1 for the joint-space articulated inertia D = S^T IA S (symmetric positive
-// definite). N <= 3: Eigen's closed-form cofactor inverse. N = 6 (free joints): Cholesky
-// D = L L^T and D^-1 = L^-T L^-1 in plain fixed-size loops -- Eigen's fixed 6x6 inverse
-// goes through partial-pivot LU and blocked triangular solves, ~4x the instructions.
-template <int N>
-void invertD(const MatNN<N>& D, Eigen::Map<MatNN<N>>& Dinv) {
-  if constexpr (N <= 3) {
-    Dinv = D.inverse();
-  } else {
-    double L[N][N] = {}, Li[N][N] = {};
-    for (int j = 0; j < N; ++j) {
-      double d = D(j, j);
-      for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-      L[j][j] = std::sqrt(d);  // NaN for a non-positive pivot: propagates, like a singular inverse
-      const double inv = 1.0 / L[j][j];
-      for (int i = j + 1; i < N; ++i) {
-        double x = D(i, j);
-        for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
-        L[i][j] = x * inv;
-      }
-    }
-    for (int j = 0; j < N; ++j) {  // Li = L^-1 (lower triangular), column by column
-      Li[j][j] = 1.0 / L[j][j];
-      for (int i = j + 1; i < N; ++i) {
-        double x = 0.0;
-        for (int k = j; k < i; ++k) x -= L[i][k] * Li[k][j];
-        Li[i][j] = x / L[i][i];
-      }
-    }
-    for (int j = 0; j < N; ++j)  // D^-1 = Li^T Li (symmetric)
-      for (int i = j; i < N; ++i) {
-        double x = 0.0;
-        for (int k = i; k < N; ++k) x += Li[k][i] * Li[k][j];
-        Dinv(i, j) = Dinv(j, i) = x;
-      }
-  }
-}
-
-// RBDA Table 7.1, pass 2 for body i with parent p (-1: world).
+// RBDA Table 7.1, pass 2 for body i with parent p (-1: world), the joint's DOF count N
+// known at compile time: fixed-size products on views of the Data workspace (S, U:
+// 6 x N; Dinv: N x N; u: N -- stored contiguously, column-major).
 template <int N>
 void backwardStep(const Model& model, Data& data, int i, int p, const VecX& tau) {
   const Eigen::Map<const Mat6N<N>> S(data.S[i].data());
   Eigen::Map<Mat6N<N>> U(data.U[i].data());
   Eigen::Map<MatNN<N>> Dinv(data.Dinv[i].data());
   Eigen::Map<VecN<N>> u(data.u[i].data());
-  MatNN<N> D;
-  if (N == 6 && model.joints[i].type == JointType::Free) {  // S = 1: U = D = IA
-    U = data.IA[i].template topLeftCorner<6, N>();
-    D = data.IA[i].template topLeftCorner<N, N>();
-  } else {
-    U.noalias() = data.IA[i] * S;  // U_i = IA_i S_i
-    D.noalias() = S.transpose() * U;  // D_i = S_i^T U_i
+  const JointType type = model.joints[i].type;
+  u = tau.segment<N>(model.idx_v[i]);
+  if constexpr (N == 6) {
+    if (type == JointType::Free) {
+      // S = 1, so U = D = IA and u = tau - pA. Keep the Cholesky factor of IA (in Dinv's
+      // storage) for pass 3, which needs only IA^-1 u. A free child passes no inertia to
+      // its parent (Ia = IA - IA IA^-1 IA = 0) and pa = pA + U D^-1 u = tau.
+      u -= data.pA[i];
+      Eigen::Map<Mat6>(data.Dinv[i].data()) = data.IA[i];
+      detail::choleskyInPlace<6>(data.Dinv[i].data());
+      if (p >= 0) data.pA[p] += data.Xup[i].applyTransposeForce(tau.segment<6>(model.idx_v[i]));
+      return;
+    }
   }
-  invertD<N>(D, Dinv);
-  u = tau.segment<N>(model.idx_v[i]) - S.transpose() * data.pA[i];  // u_i = tau_i - S_i^T pA_i
+  const bool angular = detail::angularSubspace(type);
+  MatNN<N> D;
+  detail::projectInertia<N>(data.IA[i], S, angular, U, D);  // U_i = IA_i S_i, D_i = S_i^T U_i
+  detail::invertD<N>(D, Dinv);
+  detail::subtractProjectedForce<N>(S, angular, data.pA[i], u);  // u_i = tau_i - S_i^T pA_i
   if (p < 0) return;
   const Mat6N<N> UDinv = U * Dinv;
   Mat6 Ia = data.IA[i];
@@ -81,7 +49,7 @@ void backwardStep(const Model& model, Data& data, int i, int p, const VecX& tau)
   Force pa = data.pA[i];
   pa.noalias() += Ia * data.c[i];                          // pa = pA + Ia c + U D^-1 u
   pa.noalias() += UDinv * u;
-  data.IA[p] += transformInertiaToParent(data.Xup[i], Ia);  // IA_p += Xup^T Ia Xup
+  addTransformedInertiaToParent(data.Xup[i], Ia, data.IA[p]);  // IA_p += Xup^T Ia Xup
   data.pA[p] += data.Xup[i].applyTransposeForce(pa);        // pA_p += Xup^T pa
 }
 
@@ -93,8 +61,19 @@ void forwardStep(const Model& model, Data& data, int i, Motion& a) {
   const Eigen::Map<const MatNN<N>> Dinv(data.Dinv[i].data());
   const Eigen::Map<const VecN<N>> u(data.u[i].data());
   auto qdd = data.qdd.segment<N>(model.idx_v[i]);
-  qdd.noalias() = Dinv * (u - U.transpose() * a);
-  a.noalias() += S * qdd;
+  const JointType type = model.joints[i].type;
+  if constexpr (N == 6) {
+    if (type == JointType::Free) {  // qdd = IA^-1 (u - IA a') = IA^-1 u - a'; a = a' + qdd
+      Vec6 x = u;
+      detail::choleskySolve<6>(data.Dinv[i].data(), x.data());
+      qdd = x - a;
+      a = x;
+      return;
+    }
+  }
+  const VecN<N> qi = Dinv * (u - U.transpose() * a);
+  qdd = qi;
+  detail::addSubspaceMotion<N>(S, detail::angularSubspace(type), qi, a);
 }
 
 [[noreturn]] void badDofCount(const Model& model, int i) {
@@ -132,7 +111,7 @@ const VecX& aba(const Model& model, Data& data, const VecX& q, const VecX& v, co
       case 0:
         if (p >= 0) {  // welded body: its whole inertia rides on the parent
           const Force pa = data.pA[i] + data.IA[i] * data.c[i];
-          data.IA[p] += transformInertiaToParent(data.Xup[i], data.IA[i]);
+          addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
           data.pA[p] += data.Xup[i].applyTransposeForce(pa);
         }
         break;

@@ -56,7 +56,7 @@ const MatX& crba(const Model& model, Data& data, const VecX& q) {
   // Composite inertias, leaves to root: Ic_p += Xup^T Ic_i Xup.
   for (int i = N - 1; i >= 0; --i) {
     const int p = model.parent[i];
-    if (p >= 0) data.Ic[p] += transformInertiaToParent(data.Xup[i], data.Ic[i]);
+    if (p >= 0) addTransformedInertiaToParent(data.Xup[i], data.Ic[i], data.Ic[p]);
   }
   // M_ii = S_i^T Ic_i S_i; off-diagonal blocks walk the force F = Ic_i S_i up to the root.
   for (int i = 0; i < N; ++i) {

@@ -3,56 +3,18 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/aba_steps.hpp"
 #include "core/kinematics.hpp"
 
 namespace anthrodyn {
 
 namespace {
 
-// Fixed-size per-joint steps (as in aba.cpp) with NF = number of force DOFs of the
-// joint known at compile time: S_F, U, Dinv, u are views of contiguous storage.
-template <int N>
-using Mat6N = Eigen::Matrix<double, 6, N>;
-template <int N>
-using MatNN = Eigen::Matrix<double, N, N>;
-template <int N>
-using VecN = Eigen::Matrix<double, N, 1>;
-
-/// D^-1 of the symmetric positive-definite D = S_F^T IA S_F: closed form up to 4x4,
-/// fixed-size Cholesky (D = L L^T, D^-1 = L^-T L^-1) beyond.
-template <int N>
-void invertD(const MatNN<N>& D, Eigen::Map<MatNN<N>>& Dinv) {
-  if constexpr (N <= 4) {
-    Dinv = D.inverse();
-  } else {
-    double L[N][N] = {}, Li[N][N] = {};
-    for (int j = 0; j < N; ++j) {
-      double d = D(j, j);
-      for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-      L[j][j] = std::sqrt(d);
-      const double inv = 1.0 / L[j][j];
-      for (int i = j + 1; i < N; ++i) {
-        double x = D(i, j);
-        for (int k = 0; k < j; ++k) x -= L[i][k] * L[j][k];
-        L[i][j] = x * inv;
-      }
-    }
-    for (int j = 0; j < N; ++j) {
-      Li[j][j] = 1.0 / L[j][j];
-      for (int i = j + 1; i < N; ++i) {
-        double x = 0.0;
-        for (int k = j; k < i; ++k) x -= L[i][k] * Li[k][j];
-        Li[i][j] = x / L[i][i];
-      }
-    }
-    for (int j = 0; j < N; ++j)
-      for (int i = j; i < N; ++i) {
-        double x = 0.0;
-        for (int k = i; k < N; ++k) x += Li[k][i] * Li[k][j];
-        Dinv(i, j) = Dinv(j, i) = x;
-      }
-  }
-}
+// Fixed-size per-joint steps (the kernels of aba_steps.hpp) with N = number of force DOFs
+// of the joint known at compile time: S_F, U, Dinv, u are views of contiguous storage.
+using detail::Mat6N;
+using detail::MatNN;
+using detail::VecN;
 
 // Pass 2 for body i whose joint has N force DOFs (RBDA sec. 9.2 / Table 7.1):
 // U = IA S_F, D = S_F^T U, u = tau_F - S_F^T pA, Ia = IA - U D^-1 U^T,
@@ -68,21 +30,16 @@ void backwardStep(const Model& model, Data& data, HybridWorkspace& ws, int i, in
   Eigen::Map<Mat6N<N>> U(data.U[i].data());
   Eigen::Map<MatNN<N>> Dinv(data.Dinv[i].data());
   Eigen::Map<VecN<N>> u(data.u[i].data());
+  const bool angular = detail::angularSubspace(model.joints[i].type);  // S_F's columns are S's
   MatNN<N> D;
-  if (N == 6 && model.joints[i].type == JointType::Free) {  // S = 1: U = D = IA
-    U = data.IA[i].template topLeftCorner<6, N>();
-    D = data.IA[i].template topLeftCorner<N, N>();
-  } else {
-    U.noalias() = data.IA[i] * S;
-    D.noalias() = S.transpose() * U;
-  }
-  invertD<N>(D, Dinv);
+  detail::projectInertia<N>(data.IA[i], S, angular, U, D);
+  detail::invertD<N>(D, Dinv);
   if (all) {
     u = tau.segment<N>(k0);
   } else {
     for (int k = 0; k < N; ++k) u[k] = tau[k0 + ws.colF[k0 + k]];
   }
-  u.noalias() -= S.transpose() * data.pA[i];
+  detail::subtractProjectedForce<N>(S, angular, data.pA[i], u);
   if (p < 0) return;
   const Mat6N<N> UDinv = U * Dinv;
   Mat6 Ia = data.IA[i];
@@ -90,7 +47,7 @@ void backwardStep(const Model& model, Data& data, HybridWorkspace& ws, int i, in
   Force pa = data.pA[i];
   pa.noalias() += Ia * ws.cP[i];
   pa.noalias() += UDinv * u;
-  data.IA[p] += transformInertiaToParent(data.Xup[i], Ia);
+  addTransformedInertiaToParent(data.Xup[i], Ia, data.IA[p]);
   data.pA[p] += data.Xup[i].applyTransposeForce(pa);
 }
 
@@ -104,7 +61,7 @@ void forwardStep(const Model& model, Data& data, HybridWorkspace& ws, int i, Mot
   const Eigen::Map<const MatNN<N>> Dinv(data.Dinv[i].data());
   const Eigen::Map<const VecN<N>> u(data.u[i].data());
   const VecN<N> qf = Dinv * (u - U.transpose() * a);
-  a.noalias() += S * qf;
+  detail::addSubspaceMotion<N>(S, detail::angularSubspace(model.joints[i].type), qf, a);
   if (all) {
     ws.qdd.segment<N>(k0) = qf;
   } else {
@@ -177,7 +134,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
       case 0:
         if (p >= 0) {  // every DOF prescribed (or a weld): the whole IA rides on the parent
           const Force pa = data.pA[i] + data.IA[i] * ws.cP[i];
-          data.IA[p] += transformInertiaToParent(data.Xup[i], data.IA[i]);
+          addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
           data.pA[p] += data.Xup[i].applyTransposeForce(pa);
         }
         break;

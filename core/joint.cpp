@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/sincos.hpp"
+
 namespace anthrodyn {
 
 namespace {
@@ -311,22 +313,32 @@ void Joint::calc(const double* q, const double* qd, Transform& Xj, MatS& S, Vec6
       for (int k = nv - 1; k >= 0; --k) {
         const int ax = coordinateAxis(axes[k]);
         s[k] = ax >= 0 ? Vec3(P.col(ax)) : Vec3(P * axes[k]);
-        postMultiplyRotationTranspose(P, axes[k], ax, std::cos(q[k]), std::sin(q[k]));
+        double sk, ck;
+        sinCos(q[k], sk, ck);
+        postMultiplyRotationTranspose(P, axes[k], ax, ck, sk);
       }
       Xj.E = P;
       Xj.r.setZero();
-      for (int k = 0; k < nv; ++k) S.col(k) << s[k], Vec3::Zero();
+      // Plain stores, column by column: S = [s_k; 0] (Eigen's comma initializer here cost
+      // a quarter of the whole joint calculation in callgrind).
+      double* Sd = S.data();
+      for (int k = 0; k < nv; ++k, Sd += 6) {
+        Sd[0] = s[k].x();
+        Sd[1] = s[k].y();
+        Sd[2] = s[k].z();
+        Sd[3] = Sd[4] = Sd[5] = 0.0;
+      }
       if (!qd) {
         vJ.setZero();
         return;
       }
-      Vec3 w = Vec3::Zero(), c = Vec3::Zero();
-      for (int k = 0; k < nv; ++k) {
-        w += qd[k] * s[k];
+      Vec3 w = qd[0] * s[0], c = Vec3::Zero();
+      for (int k = 1; k < nv; ++k) w += qd[k] * s[k];
+      for (int k = 0; k + 1 < nv; ++k)
         for (int j = k + 1; j < nv; ++j) c += (qd[k] * qd[j]) * s[k].cross(s[j]);  // see motion()
-      }
       cJ.head<3>() = c;
-      vJ << w, Vec3::Zero();
+      vJ.head<3>() = w;
+      vJ.tail<3>().setZero();
       return;
     }
     case JointType::Prismatic:

@@ -6,7 +6,17 @@ void jointKinematics(const Model& model, Data& data, int i, const VecX& q, const
   // One pass over the joint's axes: Xj, S, c_J (into data.c for now) and vJ = S qd.
   model.joints[i].calc(q.data() + model.idx_q[i], v ? v + model.idx_v[i] : nullptr, data.Xj[i], data.S[i],
                        data.c[i], data.vJ[i]);
-  data.Xup[i] = data.Xj[i] * model.Xtree[i];
+  // Xup = Xj Xtree = (Ej Et, rt + Et^T rj). Most joint frames are pure translations of
+  // their parent frame (every joint of the anthropometric human): then Xup = (Ej, rt + rj),
+  // without the 3x3 product.
+  const Transform& Xt = model.Xtree[i];
+  const Transform& Xj = data.Xj[i];
+  if (Xt.E == Mat3::Identity()) {
+    data.Xup[i].E = Xj.E;
+    data.Xup[i].r = Xt.r + Xj.r;
+  } else {
+    data.Xup[i] = Xj * Xt;
+  }
 }
 
 void forwardKinematics(const Model& model, Data& data, const VecX& q) {

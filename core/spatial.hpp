@@ -201,7 +201,16 @@ struct Inertia {
 ///     I_A = T^T I' T = [ A' + rx B'^T - (B' + rx C') rx    B' + rx C' ]
 ///                      [ (B' + rx C')^T                    C'          ]
 /// Products with rx are written as cross products.
+inline void addTransformedInertiaToParent(const Transform& X, const Mat6& IB, Mat6& out);
 inline Mat6 transformInertiaToParent(const Transform& X, const Mat6& IB) {
+  Mat6 out = Mat6::Zero();
+  addTransformedInertiaToParent(X, IB, out);
+  return out;
+}
+
+/// out += X^T IB X (the same structured product, accumulated in place: what pass 2 of the
+/// articulated-body recursions does for every body, IA_parent += Xup^T Ia Xup).
+inline void addTransformedInertiaToParent(const Transform& X, const Mat6& IB, Mat6& out) {
   // Plain scalar loops: on 3x3 blocks GCC turns Eigen's SSE packets into shuffles that
   // cost more than the arithmetic (callgrind); these unroll into straight FMAs.
   const Mat3& E = X.E;
@@ -247,17 +256,20 @@ inline Mat6 transformInertiaToParent(const Transform& X, const Mat6& IB) {
     for (int i = 0; i < 3; ++i) BA[i][k] = B[i][k] + rc[i];
     cross(r, B[k], RBt[k]);
   }
-  Mat6 out;
   for (int i = 0; i < 3; ++i) {
     double BAr[3];  // row i of BA rx = (row i of BA) x r
     cross(BA[i], r, BAr);
-    for (int j = i; j < 3; ++j) out(i, j) = out(j, i) = A[i][j] + RBt[j][i] - BAr[j];
+    for (int j = i; j < 3; ++j) {  // upper triangle, mirrored: the result stays exactly symmetric
+      const double x = A[i][j] + RBt[j][i] - BAr[j];
+      out(i, j) += x;
+      if (j != i) out(j, i) += x;
+    }
     for (int j = 0; j < 3; ++j) {
-      out(i, 3 + j) = out(3 + j, i) = BA[i][j];
-      out(3 + i, 3 + j) = C[i][j];
+      out(i, 3 + j) += BA[i][j];
+      out(3 + j, i) += BA[i][j];
+      out(3 + i, 3 + j) += C[i][j];
     }
   }
-  return out;
 }
 
 /// Reference: the same product with the dense 6x6 matrix of X (for tests).

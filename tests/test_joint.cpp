@@ -2,12 +2,15 @@
 // the Lie-group helper dexpInv, and input validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/joint.hpp"
+#include "core/sincos.hpp"
 #include "tests/util.hpp"
 
 using namespace anthrodyn;
@@ -318,4 +321,31 @@ TEST(Joint, BadAxesAndSequencesAreRejectedWithClearMessages) {
     EXPECT_EQ(jointTypeFromName(jointTypeName(t)), t);
   // Axes are normalised on construction.
   EXPECT_NEAR(Joint::revolute(Vec3(0, 3, 4)).axes[0].norm(), 1.0, 1e-15);
+}
+
+// core/sincos.hpp against the C library: about 1 ulp over the range joints see, the
+// octant boundaries, negative angles, and the fallback beyond 2^30 and for NaN/inf.
+TEST(SinCos, MatchesTheCLibraryToAboutOneUlp) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-200.0, 200.0);
+  std::vector<double> xs = {0.0, -0.0, 1e-300, -1e-10, 0.5, 3.14159265358979323846 / 4, 3.14159265358979323846 / 2,
+                            3.14159265358979323846, -3.14159265358979323846, 1e6, -7.5e8, 2e9, 1e300};
+  for (int k = 0; k < 100000; ++k) xs.push_back(U(rng));
+  for (int k = -64; k <= 64; ++k) xs.push_back(k * 3.14159265358979323846 / 4);  // octant edges
+  double worst = 0.0;
+  for (double x : xs) {
+    double s, c;
+    sinCos(x, s, c);
+    // Absolute error: both lie in [-1, 1]; 2.3e-16 = about 1 ulp of 1 (the reduction of
+    // |x| up to 200 adds a few 1e-17).
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+    EXPECT_LE(std::abs(s - std::sin(x)), 2.3e-16 * std::max(1.0, std::abs(x) / 1e6)) << x;
+    EXPECT_LE(std::abs(c - std::cos(x)), 2.3e-16 * std::max(1.0, std::abs(x) / 1e6)) << x;
+  }
+  EXPECT_GT(worst, 0.0);  // a different implementation, not a call to the same one
+  double s, c;
+  sinCos(std::nan(""), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  sinCos(INFINITY, s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
