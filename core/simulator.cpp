@@ -86,6 +86,13 @@ Transform axisRotation(const Vec3& a, double angle) {
 
 constexpr double kStageTime[4] = {0.0, 0.5, 0.5, 1.0};  // RK4 stage times / dt
 constexpr double kTrajectoryH = 1e-4;  // [s] central differences of angle trajectories
+// A limit engages when its coordinate is beyond the bound and either moving outward faster
+// than kLimitSlackV or beyond by more than kLimitSlackQ (docs/control.md). Without the slack,
+// a DOF resting exactly at its bound (the knees and elbows of the neutral human) is pushed
+// across it by rounding (1e-19 rad) on every step, engages, finds its constraint torque
+// pulling at the rounding level, is released, and the step is solved twice.
+constexpr double kLimitSlackQ = 1e-9;  // [rad or m]
+constexpr double kLimitSlackV = 1e-6;  // [rad/s or m/s]
 
 }  // namespace
 
@@ -167,6 +174,7 @@ struct Simulator::Impl {
   mutable ExternalForces fext_full;
   mutable bool forces_valid = false;
   int m_last = 0;
+  int solves_step = 0;  ///< dynamics solves of the step in progress / last step
 
   // ---------------------------------------------------------------------------------
   /// Build the reduced model for the current lock set (allocates; never inside step).
@@ -373,6 +381,7 @@ struct Simulator::Impl {
   /// Solve for accelerations a and generalized forces tau_s (reduced model) with the
   /// current presc / ades / taur. Returns the number of prescribed DOFs.
   int solve(const VecX& qs, const VecX& vs, double ts, VecX& a) {
+    ++solves_step;
     int m = 0;
     for (int k = 0; k < red.nv; ++k) m += presc[k] != 0;
     const ExternalForces* fe = ext.empty() ? nullptr : &fext_r;
@@ -454,11 +463,11 @@ struct Simulator::Impl {
       // bound the DOF is held by a critically damped law towards the bound.
       if (limits_on && !presc[k] && rqidx[k] >= 0) {
         const double x = qs[rqidx[k]];
-        if (x > red.upper[k]) {
+        if (x > red.upper[k] && (x - red.upper[k] > kLimitSlackQ || vs[k] > kLimitSlackV)) {
           limit_side[k] = 1;
           presc[k] = 1;
           ades[k] = -(2.0 / Tl) * vs[k] - (x - red.upper[k]) / (Tl * Tl);
-        } else if (x < red.lower[k]) {
+        } else if (x < red.lower[k] && (red.lower[k] - x > kLimitSlackQ || vs[k] < -kLimitSlackV)) {
           limit_side[k] = -1;
           presc[k] = 1;
           ades[k] = -(2.0 / Tl) * vs[k] - (x - red.lower[k]) / (Tl * Tl);
@@ -495,6 +504,7 @@ struct Simulator::Impl {
   }
 
   void stepOnce() {
+    solves_step = 0;
     gather();
     q_prev = q;
     v_prev = v;
@@ -778,6 +788,7 @@ void Simulator::bodyPoses(double* out) const {
 
 int Simulator::activeDofs() const { return impl_->full.nv - impl_->nlocked; }
 int Simulator::prescribedDofs() const { return impl_->m_last; }
+int Simulator::dynamicsSolves() const { return impl_->solves_step; }
 int Simulator::activeBodies() const {
   impl_->ensureReduced();
   return impl_->red.nbodies();

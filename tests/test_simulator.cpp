@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/aba.hpp"
+#include "core/human.hpp"
 
 #include "core/momentum.hpp"
 #include "core/simulator.hpp"
@@ -416,6 +417,44 @@ TEST(SimulatorControl, LimitsAreNeverExceededBeyondTheDocumentedTolerance) {
     EXPECT_LE(worst, 2.0 * sim.timeStep() * vmax) << integratorName(it) << " vmax " << vmax;
     // The stops are really hit: limits were active (prescribed) in many steps.
     EXPECT_GT(engaged, 100) << integratorName(it);
+  }
+}
+
+// A DOF resting exactly at its bound (the neutral human's knees and elbows) must not
+// engage its limit on rounding noise: that engaged, found the constraint torque pulling
+// at the 1e-16 level, released and re-solved -- two dynamics solves on every step of a
+// free-falling human. With the documented slack (docs/control.md) no limit engages and
+// the joints stay at their bounds to the slack.
+TEST(SimulatorControl, DofsRestingAtABoundDoNotEngageTheirLimitOnRounding) {
+  for (IntegratorType it : {IntegratorType::RK4, IntegratorType::SemiImplicitEuler}) {
+    Simulator sim(buildScene(std::vector<HumanParams>(3)));
+    const Model& m = sim.model();
+    std::vector<int> at_bound;
+    const VecX q0 = m.neutral();
+    for (int d = 0; d < m.nv; ++d)
+      if (m.dofHasCoordinate(d) && (q0[m.qIndexOfDof(d)] == m.lower[d] || q0[m.qIndexOfDof(d)] == m.upper[d]))
+        at_bound.push_back(d);
+    ASSERT_FALSE(at_bound.empty());  // the case under test exists
+    // Start each of them 1e-12 beyond its bound, at rest: rounding-level creep. Without
+    // the slack every one of them would be prescribed from the first step on.
+    VecX qs = q0;
+    for (int d : at_bound) qs[m.qIndexOfDof(d)] += q0[m.qIndexOfDof(d)] == m.lower[d] ? -1e-12 : 1e-12;
+    sim.setIntegrator(it);
+    sim.setGravity(Vec3(0, 0, -9.81));
+    sim.setState(qs, VecX::Zero(m.nv));
+    const int stages = it == IntegratorType::RK4 ? 4 : 1;
+    int engaged = 0, extra_solves = 0;
+    for (int k = 0; k < 500; ++k) {
+      sim.step(1);
+      engaged += sim.prescribedDofs();
+      extra_solves += sim.dynamicsSolves() - stages;
+    }
+    EXPECT_EQ(engaged, 0) << integratorName(it);
+    EXPECT_EQ(extra_solves, 0) << integratorName(it);
+    for (int d : at_bound) {
+      const double x = sim.q()[m.qIndexOfDof(d)];
+      EXPECT_LE(std::max(x - m.upper[d], m.lower[d] - x), 1e-9) << m.dof_names[d];
+    }
   }
 }
 
