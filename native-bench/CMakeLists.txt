@@ -75,20 +75,24 @@ else()
   message(STATUS "Peer Bullet (pkg-config bullet-float64) not found: Peers/Bullet benchmarks skipped")
 endif()
 
-add_executable(anthrodyn_bench ${ANTHRODYN_BENCH_SOURCES} ${ANTHRODYN_PEER_SOURCES})
-target_link_libraries(anthrodyn_bench PRIVATE anthrodyn_core benchmark::benchmark benchmark::benchmark_main
-                      ${ANTHRODYN_PEER_LIBS})
-target_include_directories(anthrodyn_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(anthrodyn_bench PRIVATE ${ANTHRODYN_PEER_DEFS})
+# The peer sources once, as objects shared by both executables (object files are linked
+# whole, so every engine's static registration runs).
+add_library(anthrodyn_peers OBJECT ${ANTHRODYN_PEER_SOURCES})
+target_link_libraries(anthrodyn_peers PUBLIC anthrodyn_core benchmark::benchmark ${ANTHRODYN_PEER_LIBS})
+target_include_directories(anthrodyn_peers PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(anthrodyn_peers PUBLIC ${ANTHRODYN_PEER_DEFS})
+target_compile_options(anthrodyn_peers PRIVATE ${ANTHRODYN_WARNINGS})
+
+add_executable(anthrodyn_bench ${ANTHRODYN_BENCH_SOURCES})
+target_link_libraries(anthrodyn_bench PRIVATE anthrodyn_peers anthrodyn_core benchmark::benchmark
+                      benchmark::benchmark_main)
 target_compile_options(anthrodyn_bench PRIVATE ${ANTHRODYN_WARNINGS})
 
 # Agreement of every found peer with our ABA on >= 5 random states, fixed and floating base:
 # a CTest test only when a peer is there (tests/ must build and pass on machines without them).
 if(ANTHRODYN_PEERS_FOUND)
-  add_executable(peer_agreement ${CMAKE_CURRENT_SOURCE_DIR}/peers/peer_agreement.cpp ${ANTHRODYN_PEER_SOURCES})
-  target_link_libraries(peer_agreement PRIVATE anthrodyn_core benchmark::benchmark ${ANTHRODYN_PEER_LIBS})
-  target_include_directories(peer_agreement PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(peer_agreement PRIVATE ${ANTHRODYN_PEER_DEFS})
+  add_executable(peer_agreement ${CMAKE_CURRENT_SOURCE_DIR}/peers/peer_agreement.cpp)
+  target_link_libraries(peer_agreement PRIVATE anthrodyn_peers anthrodyn_core benchmark::benchmark)
   target_compile_options(peer_agreement PRIVATE ${ANTHRODYN_WARNINGS})
   # add_test needs enable_testing() at the top level (ANTHRODYN_BUILD_TESTS=ON, the default).
   add_test(NAME peer_agreement COMMAND peer_agreement)

@@ -1,6 +1,7 @@
 // CTest "peer_agreement": every compiled-in peer engine must reproduce our ABA joint
 // accelerations on the URDF problem to kAgreementTol (1e-6 relative) on several seeded
-// random states, fixed and (where the peer supports it) floating base. Prints one line
+// random states, fixed and (where the peer supports it) floating base, and must differ
+// (> 1e-2) from ours at a different state (the check is not vacuous). Prints one line
 // per engine/base with the worst relative difference; exit code 1 if any exceeds it.
 //   peer_agreement [ENGINE...]   (default: every engine compiled in)
 //
@@ -90,10 +91,15 @@ int main(int argc, char** argv) {
         auto peer = e.make(problem(), floating);
         double worst = 0.0;
         for (const unsigned seed : kSeeds) worst = std::max(worst, agreement(*peer, floating, seed));
-        const bool pass = worst <= kAgreementTol;  // NaN fails
+        // The check must be able to fail: the peer at one state against ours at another.
+        const Model& m = problem().model(floating);
+        peer->setState(randomState(m, kSeeds[1]));
+        peer->forward();
+        const double other = relDiff(peer->accelerations(), oursAccelerations(floating, randomState(m, kSeeds[2])));
+        const bool pass = worst <= kAgreementTol && other > 1e-2;  // NaN fails
         ok = ok && pass;
-        std::printf("%-7s %-8s max accel rel diff %.3e over %zu states (tol %.0e): %s\n", e.name.c_str(), base, worst,
-                    std::size(kSeeds), kAgreementTol, pass ? "ok" : "FAIL");
+        std::printf("%-7s %-8s max accel rel diff %.3e over %zu states (tol %.0e; %.2f against another state): %s\n",
+                    e.name.c_str(), base, worst, std::size(kSeeds), kAgreementTol, other, pass ? "ok" : "FAIL");
       } catch (const std::exception& ex) {
         ok = false;
         std::printf("%-7s %-8s error: %s\n", e.name.c_str(), base, ex.what());
