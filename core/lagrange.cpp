@@ -185,6 +185,21 @@ void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const
   P.bottomRightCorner<3, 3>() = Nll;
 }
 
+// Parent update of an Euler or spherical joint (C = [0; 1], ma = 0): K = Xup^T C = [rx E^T; E^T]
+// (Xup = (E, r)), so K Nc^-1 K^T = [rx L rx^T, rx L; L rx^T, L] with L = E^T Nc^-1 E.
+void addLinearJointToParent(const Transform& X, const Mat3& Ninv, Mat6& Dp) {
+  const Mat3 L = X.E.transpose() * (Ninv * X.E);
+  Mat3 G;  // rx L: column j = r x L_j
+  for (int j = 0; j < 3; ++j) G.col(j) = X.r.cross(L.col(j));
+  Dp.bottomRightCorner<3, 3>() += L;
+  Dp.topRightCorner<3, 3>() += G;
+  Dp.bottomLeftCorner<3, 3>() += G.transpose();
+  for (int j = 0; j < 3; ++j) {  // (G rx^T)_ij = (r x G^T_j)_i, symmetric
+    const Vec3 c = X.r.cross(Vec3(G.row(j).transpose()));
+    Dp.block<3, 1>(0, j) += c;
+  }
+}
+
 // Any other joint (prismatic, free with prescribed DOFs): Nc = C^T D^-1 C by products,
 // its Cholesky inverse, and C Nc^-1 C^T.
 void genericJointPivot(const Mat6& Dinv, const MatS& C, Mat6& Ninv, Mat6& P) {
@@ -539,7 +554,11 @@ void LagrangeDynamics::factor(const Model& model) {
       genericJointPivot(Dinv_[i], C, Ninv, P);
     }
     const int p = parent_[i];
-    if (p >= 0) D_[p] += transformInertiaToParent(data_.Xup[i], P);
+    if (p < 0) continue;
+    if (rotational_[i] && m == 3)
+      addLinearJointToParent(data_.Xup[i], Sl_[i], D_[p]);  // P = blockdiag(0, Sl)
+    else
+      D_[p] += transformInertiaToParent(data_.Xup[i], P);
   }
   (void)model;
   // Faure: Y = H^-1 [G^T; 0] column by column (l tree solves) and the Schur complement G Y.
