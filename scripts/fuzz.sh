@@ -10,13 +10,18 @@
 # its first frames, a few state lines) in build-fuzz/corpus/<target>; new inputs found
 # go there too. Exits non-zero if any target reports a crash, leak, timeout or OOM; the
 # reproducer is left in build-fuzz/artifacts/<target>/ and the log in build-fuzz/logs/.
-# Environment: JOBS (build parallelism, default 2), FUZZ_TARGETS (subset, space-separated).
+# Environment: JOBS (build parallelism, default 2), FUZZ_TARGETS (subset, space-separated),
+# FUZZ_PARALLEL (targets run at once, default 1), FUZZ_BUILD (build directory, default
+# build-fuzz; an existing -DANTHRODYN_FUZZ=ON tree such as scripts/test.sh's build-asan is
+# reused as configured, so the test command needs one clang build for the sanitizer suite
+# and the fuzz targets), FUZZ_NO_BUILD=1 (run the targets as built, no cmake step).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
-BUILD=$ROOT/build-fuzz
+BUILD=$(realpath -m "${FUZZ_BUILD:-build-fuzz}")
 MODE=${1:-smoke}
 JOBS=${JOBS:-2}
+PARALLEL=${FUZZ_PARALLEL:-1}
 TARGETS=${FUZZ_TARGETS:-"fuzz_model_json fuzz_urdf fuzz_bvh fuzz_state_line"}
 
 case "$MODE" in
@@ -30,10 +35,14 @@ esac
 
 start=$(date +%s)
 mkdir -p "$BUILD"
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DANTHRODYN_FUZZ=ON -DANTHRODYN_BUILD_BENCH=OFF >"$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
+if [[ ${FUZZ_NO_BUILD:-0} == 1 ]]; then
+  :
+elif ! grep -qs '^ANTHRODYN_FUZZ:BOOL=ON' "$BUILD/CMakeCache.txt"; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+    -DANTHRODYN_FUZZ=ON -DANTHRODYN_BUILD_BENCH=OFF >"$BUILD/configure.log" 2>&1 || { cat "$BUILD/configure.log"; exit 1; }
+fi
 # shellcheck disable=SC2086
-cmake --build "$BUILD" -j "$JOBS" --target $TARGETS
+[[ ${FUZZ_NO_BUILD:-0} == 1 ]] || cmake --build "$BUILD" -j "$JOBS" --target $TARGETS
 echo "fuzz.sh: build took $(( $(date +%s) - start )) s"
 [[ $MODE == build ]] && exit 0
 
@@ -79,28 +88,41 @@ seed() {
   esac
 }
 
-status=0
-for t in $TARGETS; do
-  corpus=$BUILD/corpus/$t
-  art=$BUILD/artifacts/$t/
-  log=$BUILD/logs/$t.log
+# One target: fresh corpus from the seeds, run, check the log; the summary line goes to
+# $BUILD/logs/$t.result and the exit status says ok (0) or not.
+run_target() {
+  local t=$1 corpus=$BUILD/corpus/$1 art=$BUILD/artifacts/$1/ log=$BUILD/logs/$1.log res=ok t0 stats
   seed "$t" "$corpus"
   mkdir -p "$art" "$BUILD/logs"
   t0=$(date +%s)
-  if "$BUILD/fuzz/$t" "$corpus" "${RUN_ARGS[@]}" -rss_limit_mb=2048 -timeout=10 -max_len="$(max_len "$t")" \
-       -artifact_prefix="$art" -print_final_stats=1 >"$log" 2>&1; then
-    res=ok
-  else
-    res=FAILED
-    status=1
+  "$BUILD/fuzz/$t" "$corpus" "${RUN_ARGS[@]}" -rss_limit_mb=2048 -timeout=10 -max_len="$(max_len "$t")" \
+    -artifact_prefix="$art" -print_final_stats=1 >"$log" 2>&1 || res=FAILED
+  grep -qE "ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer)|runtime error:|SUMMARY: " "$log" && res=FAILED
+  stats=$(grep -E "^stat::number_of_executed_units|^#[0-9]+ *DONE" "$log" | tr '\n' ' ' || true)
+  {
+    echo "fuzz.sh: $t: $res in $(( $(date +%s) - t0 )) s: $stats(log $log)"
+    [[ $res == ok ]] || grep -E -A12 "ERROR:|runtime error:" "$log" | head -40
+  } >"$BUILD/logs/$t.result"
+  [[ $res == ok ]]
+}
+
+status=0
+pids=()
+names=()
+for t in $TARGETS; do
+  run_target "$t" &
+  pids+=($!)
+  names+=("$t")
+  if (( ${#pids[@]} >= PARALLEL )); then
+    wait "${pids[0]}" || status=1
+    cat "$BUILD/logs/${names[0]}.result" || echo "fuzz.sh: ${names[0]}: FAILED (no result)"
+    pids=("${pids[@]:1}")
+    names=("${names[@]:1}")
   fi
-  if grep -qE "ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer)|runtime error:|SUMMARY: " "$log"; then
-    res=FAILED
-    status=1
-  fi
-  stats=$(grep -E "^stat::number_of_executed_units|^#[0-9]+ *DONE" "$log" | tr '\n' ' ')
-  echo "fuzz.sh: $t: $res in $(( $(date +%s) - t0 )) s: $stats(log $log)"
-  [[ $res == ok ]] || grep -E -A12 "ERROR:|runtime error:" "$log" | head -40
+done
+for i in "${!pids[@]}"; do
+  wait "${pids[$i]}" || status=1
+  cat "$BUILD/logs/${names[$i]}.result" || echo "fuzz.sh: ${names[$i]}: FAILED (no result)"
 done
 echo "fuzz.sh: total $(( $(date +%s) - start )) s"
 exit $status
