@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of anthrodyn, from a fresh Debian 12 machine: installs dependencies, builds the
 # native tree (Release), runs the CTest suite, builds the WebAssembly module and runs the
-# Node and browser tests. ANTHRODYN_TEST_SANITIZE=1 adds the suite under ASan + UBSan.
+# Node and browser tests; and the suite under ASan + UBSan plus a fuzz smoke of every
+# parser (clang build in build-asan/; ANTHRODYN_TEST_SANITIZE=0 skips them locally).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=$(nproc)
@@ -17,20 +18,25 @@ cmake --build build -j"$JOBS"
 stage "native tests"
 ctest --test-dir build --output-on-failure -j"$JOBS"
 
-# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer. Opt-in for now
-# (ANTHRODYN_TEST_SANITIZE=1): its build alone takes ~25 min on 2 cores, which would push
-# this command past the 30 min CI budget; making it fit is open work (issue 9).
-if [ "${ANTHRODYN_TEST_SANITIZE:-0}" = 1 ]; then
-  stage "sanitizer build (ASan + UBSan)"
-  # -O1 without -g: a third of the compile time of -O2 -g (44 s -> 16 s for a test file);
-  # no NDEBUG, so Eigen's own bounds and size assertions are on as well.
+# The whole suite under AddressSanitizer + UndefinedBehaviorSanitizer, then a smoke run of
+# every libFuzzer target, from ONE clang build (build-asan/): everything is compiled with
+# -fsanitize=fuzzer-no-link,address,undefined (-DANTHRODYN_FUZZ=ON), which the ordinary
+# test executables link and run with too. -O1 without -g: a third of the compile time of
+# -O2 -g; no NDEBUG, so Eigen's bounds and size assertions are on as well. Any ASan, LSan
+# or UBSan report aborts the test or target and fails this command.
+# ANTHRODYN_TEST_SANITIZE=0 skips both stages (local use only; CI runs them).
+if [ "${ANTHRODYN_TEST_SANITIZE:-1}" = 1 ]; then
+  stage "sanitizer build (clang -O1, ASan + UBSan + fuzzer coverage)"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1" \
-    -DANTHRODYN_SANITIZE=ON -DANTHRODYN_BUILD_BENCH=OFF >/dev/null
+    -DCMAKE_CXX_COMPILER=clang++ -DANTHRODYN_FUZZ=ON -DANTHRODYN_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$JOBS"
-  
+
   stage "native tests under sanitizers"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$JOBS"
+
+  stage "fuzz smoke (each target 30 s or 10^5 runs, two at a time)"
+  FUZZ_BUILD=build-asan FUZZ_PARALLEL="$JOBS" JOBS="$JOBS" scripts/fuzz.sh smoke
 fi
 
 if [ -x scripts/web.sh ]; then
