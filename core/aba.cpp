@@ -85,57 +85,61 @@ void forwardStep(const Model& model, Data& data, int i, Motion& a) {
 
 const VecX& aba(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& tau,
                 const ExternalForces* fext) {
-  const int N = model.nbodies();
-  // Pass 1 (root to leaves): velocities, velocity-product accelerations, bias forces.
-  for (int i = 0; i < N; ++i) {
-    jointKinematics(model, data, i, q, v.data());
-    const int p = model.parent[i];
-    const Transform& Xup = data.Xup[i];
-    if (p < 0) {
-      data.X0[i] = Xup;
-      data.v[i] = data.vJ[i];
-    } else {
-      data.X0[i] = Xup * data.X0[p];
-      data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
-    }
-    data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
-    const Inertia& I = model.inertia[i];
-    data.IA[i] = I.matrix();
-    data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
-    if (fext) data.pA[i] -= (*fext)[i];
-  }
-  // Pass 2 (leaves to root): articulated-body inertias IA and bias forces pA.
-  for (int i = N - 1; i >= 0; --i) {
-    const int p = model.parent[i];
-    switch (model.joints[i].nv) {
-      case 0:
-        if (p >= 0) {  // welded body: its whole inertia rides on the parent
-          const Force pa = data.pA[i] + data.IA[i] * data.c[i];
-          addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
-          data.pA[p] += data.Xup[i].applyTransposeForce(pa);
-        }
-        break;
-      case 1: backwardStep<1>(model, data, i, p, tau); break;
-      case 2: backwardStep<2>(model, data, i, p, tau); break;
-      case 3: backwardStep<3>(model, data, i, p, tau); break;
-      case 6: backwardStep<6>(model, data, i, p, tau); break;
-      default: badDofCount(model, i);
-    }
-  }
-  // Pass 3 (root to leaves): accelerations.
   const Motion a0 = gravityOffset(model);
-  for (int i = 0; i < N; ++i) {
-    const int p = model.parent[i];
-    Motion a = data.Xup[i].apply(p < 0 ? a0 : data.a_g[p]) + data.c[i];  // a' = Xup a_p + c_i
-    switch (model.joints[i].nv) {
-      case 0: break;
-      case 1: forwardStep<1>(model, data, i, a); break;
-      case 2: forwardStep<2>(model, data, i, a); break;
-      case 3: forwardStep<3>(model, data, i, a); break;
-      case 6: forwardStep<6>(model, data, i, a); break;
-      default: badDofCount(model, i);
+  // Each group of whole trees (one human of a scene) through all three passes before the
+  // next: the group's workspace stays in cache (Data::groups).
+  for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {
+    const int b = data.groups[g], e = data.groups[g + 1];
+    // Pass 1 (root to leaves): velocities, velocity-product accelerations, bias forces.
+    for (int i = b; i < e; ++i) {
+      jointKinematics(model, data, i, q, v.data());
+      const int p = model.parent[i];
+      const Transform& Xup = data.Xup[i];
+      if (p < 0) {
+        data.X0[i] = Xup;
+        data.v[i] = data.vJ[i];
+      } else {
+        data.X0[i] = Xup * data.X0[p];
+        data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
+      }
+      data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
+      const Inertia& I = model.inertia[i];
+      data.IA[i] = I.matrix();
+      data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
+      if (fext) data.pA[i] -= (*fext)[i];
     }
-    data.a_g[i] = a;
+    // Pass 2 (leaves to root): articulated-body inertias IA and bias forces pA.
+    for (int i = e - 1; i >= b; --i) {
+      const int p = model.parent[i];
+      switch (model.joints[i].nv) {
+        case 0:
+          if (p >= 0) {  // welded body: its whole inertia rides on the parent
+            const Force pa = data.pA[i] + data.IA[i] * data.c[i];
+            addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
+            data.pA[p] += data.Xup[i].applyTransposeForce(pa);
+          }
+          break;
+        case 1: backwardStep<1>(model, data, i, p, tau); break;
+        case 2: backwardStep<2>(model, data, i, p, tau); break;
+        case 3: backwardStep<3>(model, data, i, p, tau); break;
+        case 6: backwardStep<6>(model, data, i, p, tau); break;
+        default: badDofCount(model, i);
+      }
+    }
+    // Pass 3 (root to leaves): accelerations.
+    for (int i = b; i < e; ++i) {
+      const int p = model.parent[i];
+      Motion a = data.Xup[i].apply(p < 0 ? a0 : data.a_g[p]) + data.c[i];  // a' = Xup a_p + c_i
+      switch (model.joints[i].nv) {
+        case 0: break;
+        case 1: forwardStep<1>(model, data, i, a); break;
+        case 2: forwardStep<2>(model, data, i, a); break;
+        case 3: forwardStep<3>(model, data, i, a); break;
+        case 6: forwardStep<6>(model, data, i, a); break;
+        default: badDofCount(model, i);
+      }
+      data.a_g[i] = a;
+    }
   }
   return data.qdd;
 }

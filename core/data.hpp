@@ -49,6 +49,11 @@ struct Data {
   std::vector<MatD> Dinv; ///< nbodies: (S^T U)^-1
   std::vector<VecS> u;    ///< nbodies: tau_i - S^T pA
   VecX qdd;               ///< nv: joint accelerations (aba / forwardDynamicsCrba output)
+  /// Independent groups of bodies, from the Model at construction: bodies
+  /// [groups[g], groups[g + 1]) form whole trees (no parent outside the group). The O(N)
+  /// recursions run all their passes over one group before the next, so a scene of many
+  /// humans is processed one human at a time with its workspace in cache.
+  std::vector<int> groups;
 
   // ---- centre of mass, momentum, energy (computeMomentum / computeEnergy) ---------
   double mass = 0.0;

@@ -89,89 +89,92 @@ HybridWorkspace::HybridWorkspace(const Model& model)
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
                     const ExternalForces* fext) {
-  const int N = model.nbodies();
-  // Pass 1 (root to leaves): kinematics, bias forces and the prescribed accelerations
-  // folded into the velocity-product term c'_i = c_i + S_P qdd_P (RBDA sec. 9.2).
-  for (int i = 0; i < N; ++i) {
-    jointKinematics(model, data, i, q, v.data());
-    const int p = model.parent[i];
-    const Transform& Xup = data.Xup[i];
-    if (p < 0) {
-      data.X0[i] = Xup;
-      data.v[i] = data.vJ[i];
-    } else {
-      data.X0[i] = Xup * data.X0[p];
-      data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
-    }
-    data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
-    const Inertia& I = model.inertia[i];
-    data.IA[i] = I.matrix();
-    data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
-    if (fext) data.pA[i] -= (*fext)[i];
-
-    const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
-    Motion cp = data.c[i];
-    int nf = 0;
-    for (int k = 0; k < nvi; ++k) {
-      if (prescribed[k0 + k]) {
-        cp.noalias() += data.S[i].col(k) * qdd_des[k0 + k];  // c' = c + S_P qdd_P
-        ws.qdd[k0 + k] = qdd_des[k0 + k];
+  const Motion a0 = gravityOffset(model);
+  // One group of whole trees at a time through all passes (Data::groups), as in aba().
+  for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {
+    const int b = data.groups[g], e = data.groups[g + 1];
+    // Pass 1 (root to leaves): kinematics, bias forces and the prescribed accelerations
+    // folded into the velocity-product term c'_i = c_i + S_P qdd_P (RBDA sec. 9.2).
+    for (int i = b; i < e; ++i) {
+      jointKinematics(model, data, i, q, v.data());
+      const int p = model.parent[i];
+      const Transform& Xup = data.Xup[i];
+      if (p < 0) {
+        data.X0[i] = Xup;
+        data.v[i] = data.vJ[i];
       } else {
-        ws.colF[k0 + nf++] = k;
+        data.X0[i] = Xup * data.X0[p];
+        data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
+      }
+      data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
+      const Inertia& I = model.inertia[i];
+      data.IA[i] = I.matrix();
+      data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
+      if (fext) data.pA[i] -= (*fext)[i];
+
+      const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
+      Motion cp = data.c[i];
+      int nf = 0;
+      for (int k = 0; k < nvi; ++k) {
+        if (prescribed[k0 + k]) {
+          cp.noalias() += data.S[i].col(k) * qdd_des[k0 + k];  // c' = c + S_P qdd_P
+          ws.qdd[k0 + k] = qdd_des[k0 + k];
+        } else {
+          ws.colF[k0 + nf++] = k;
+        }
+      }
+      ws.cP[i] = cp;
+      ws.nF[i] = nf;
+      if (nf > 0 && nf < nvi) {  // S_F: the force columns, stored contiguously
+        ws.SF[i].resize(6, nf);
+        for (int k = 0; k < nf; ++k) ws.SF[i].col(k) = data.S[i].col(ws.colF[k0 + k]);
       }
     }
-    ws.cP[i] = cp;
-    ws.nF[i] = nf;
-    if (nf > 0 && nf < nvi) {  // S_F: the force columns, stored contiguously
-      ws.SF[i].resize(6, nf);
-      for (int k = 0; k < nf; ++k) ws.SF[i].col(k) = data.S[i].col(ws.colF[k0 + k]);
+    // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.
+    for (int i = e - 1; i >= b; --i) {
+      const int p = model.parent[i];
+      switch (ws.nF[i]) {
+        case 0:
+          if (p >= 0) {  // every DOF prescribed (or a weld): the whole IA rides on the parent
+            const Force pa = data.pA[i] + data.IA[i] * ws.cP[i];
+            addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
+            data.pA[p] += data.Xup[i].applyTransposeForce(pa);
+          }
+          break;
+        case 1: backwardStep<1>(model, data, ws, i, p, tau); break;
+        case 2: backwardStep<2>(model, data, ws, i, p, tau); break;
+        case 3: backwardStep<3>(model, data, ws, i, p, tau); break;
+        case 4: backwardStep<4>(model, data, ws, i, p, tau); break;
+        case 5: backwardStep<5>(model, data, ws, i, p, tau); break;
+        case 6: backwardStep<6>(model, data, ws, i, p, tau); break;
+        default: badCount(model, i, ws.nF[i]);
+      }
     }
-  }
-  // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.
-  for (int i = N - 1; i >= 0; --i) {
-    const int p = model.parent[i];
-    switch (ws.nF[i]) {
-      case 0:
-        if (p >= 0) {  // every DOF prescribed (or a weld): the whole IA rides on the parent
-          const Force pa = data.pA[i] + data.IA[i] * ws.cP[i];
-          addTransformedInertiaToParent(data.Xup[i], data.IA[i], data.IA[p]);
-          data.pA[p] += data.Xup[i].applyTransposeForce(pa);
-        }
-        break;
-      case 1: backwardStep<1>(model, data, ws, i, p, tau); break;
-      case 2: backwardStep<2>(model, data, ws, i, p, tau); break;
-      case 3: backwardStep<3>(model, data, ws, i, p, tau); break;
-      case 4: backwardStep<4>(model, data, ws, i, p, tau); break;
-      case 5: backwardStep<5>(model, data, ws, i, p, tau); break;
-      case 6: backwardStep<6>(model, data, ws, i, p, tau); break;
-      default: badCount(model, i, ws.nF[i]);
-    }
-  }
-  // Pass 3 (root to leaves): accelerations of the force DOFs; then the force across a
-  // joint with prescribed DOFs, f_i = IA_i a_i + pA_i, gives tau_P = S_P^T f_i.
-  const Motion a0 = gravityOffset(model);
-  for (int i = 0; i < N; ++i) {
-    const int p = model.parent[i];
-    const int nf = ws.nF[i], nvi = model.joints[i].nv, k0 = model.idx_v[i];
-    Motion a = data.Xup[i].apply(p < 0 ? a0 : data.a_g[p]) + ws.cP[i];  // a' = Xup a_p + c'
-    switch (nf) {
-      case 0: break;
-      case 1: forwardStep<1>(model, data, ws, i, a); break;
-      case 2: forwardStep<2>(model, data, ws, i, a); break;
-      case 3: forwardStep<3>(model, data, ws, i, a); break;
-      case 4: forwardStep<4>(model, data, ws, i, a); break;
-      case 5: forwardStep<5>(model, data, ws, i, a); break;
-      case 6: forwardStep<6>(model, data, ws, i, a); break;
-      default: badCount(model, i, nf);
-    }
-    data.a_g[i] = a;
-    if (nvi == 0) continue;
-    if (nf == nvi) {
-      for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = tau[k0 + k];
-    } else {
-      Force f = data.pA[i];
-      f.noalias() += data.IA[i] * a;  // f_i = IA_i a_i + pA_i
-      for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = prescribed[k0 + k] ? data.S[i].col(k).dot(f) : tau[k0 + k];
+    // Pass 3 (root to leaves): accelerations of the force DOFs; then the force across a
+    // joint with prescribed DOFs, f_i = IA_i a_i + pA_i, gives tau_P = S_P^T f_i.
+    for (int i = b; i < e; ++i) {
+      const int p = model.parent[i];
+      const int nf = ws.nF[i], nvi = model.joints[i].nv, k0 = model.idx_v[i];
+      Motion a = data.Xup[i].apply(p < 0 ? a0 : data.a_g[p]) + ws.cP[i];  // a' = Xup a_p + c'
+      switch (nf) {
+        case 0: break;
+        case 1: forwardStep<1>(model, data, ws, i, a); break;
+        case 2: forwardStep<2>(model, data, ws, i, a); break;
+        case 3: forwardStep<3>(model, data, ws, i, a); break;
+        case 4: forwardStep<4>(model, data, ws, i, a); break;
+        case 5: forwardStep<5>(model, data, ws, i, a); break;
+        case 6: forwardStep<6>(model, data, ws, i, a); break;
+        default: badCount(model, i, nf);
+      }
+      data.a_g[i] = a;
+      if (nvi == 0) continue;
+      if (nf == nvi) {
+        for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = tau[k0 + k];
+      } else {
+        Force f = data.pA[i];
+        f.noalias() += data.IA[i] * a;  // f_i = IA_i a_i + pA_i
+        for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = prescribed[k0 + k] ? data.S[i].col(k).dot(f) : tau[k0 + k];
+      }
     }
   }
 }

@@ -139,3 +139,39 @@ TEST(Aba, SplitHumanoidHasTheSameLimbDynamics) {
   const VecX ta = rnea(a, da, qa, va, aa), tb = rnea(b, db, qb, vb, ab);
   EXPECT_LT(relDiff(VecX(ta.tail(a.nv - 6)), VecX(tb.tail(b.nv - 6))), 1e-12);
 }
+
+// Data::groups: the O(N) recursions process one group of whole trees at a time. A scene
+// of humans splits into one group per human; a forest whose trees interleave in body
+// order cannot be split and stays one group; ABA equals CRBA on both.
+TEST(Aba, ForestGroupsAreWholeTreesAndDoNotChangeTheResult) {
+  std::mt19937 rng(11);
+  Model a = makeRandomTree(rng, 8), b = makeRandomTree(rng, 8);
+  // Interleaved forest: body k of a, then body k of b (parents remapped), ...
+  Model inter;
+  std::vector<int> ia(a.nbodies()), ib(b.nbodies());
+  for (int k = 0; k < a.nbodies(); ++k) {
+    ia[k] = inter.addBody(a.parent[k] < 0 ? -1 : ia[a.parent[k]], a.joints[k], a.Xtree[k], a.inertia[k],
+                          "a" + std::to_string(k), "ja" + std::to_string(k));
+    ib[k] = inter.addBody(b.parent[k] < 0 ? -1 : ib[b.parent[k]], b.joints[k], b.Xtree[k], b.inertia[k],
+                          "b" + std::to_string(k), "jb" + std::to_string(k));
+  }
+  // Concatenated forest: all of a, then all of b.
+  Model concat;
+  std::vector<int> ca(a.nbodies()), cb(b.nbodies());
+  for (int k = 0; k < a.nbodies(); ++k)
+    ca[k] = concat.addBody(a.parent[k] < 0 ? -1 : ca[a.parent[k]], a.joints[k], a.Xtree[k], a.inertia[k],
+                           "a" + std::to_string(k), "ja" + std::to_string(k));
+  for (int k = 0; k < b.nbodies(); ++k)
+    cb[k] = concat.addBody(b.parent[k] < 0 ? -1 : cb[b.parent[k]], b.joints[k], b.Xtree[k], b.inertia[k],
+                           "b" + std::to_string(k), "jb" + std::to_string(k));
+  const Data di(inter), dc(concat);
+  EXPECT_EQ(di.groups, (std::vector<int>{0, inter.nbodies()}));
+  EXPECT_EQ(dc.groups, (std::vector<int>{0, a.nbodies(), concat.nbodies()}));
+  for (const Model* m : {&inter, &concat}) {
+    Data d1(*m), d2(*m);
+    const VecX q = m->randomConfiguration(rng);
+    const VecX v = randomVector(rng, m->nv);
+    const VecX tau = randomVector(rng, m->nv, 10.0);
+    EXPECT_LT(relDiff(aba(*m, d1, q, v, tau), forwardDynamicsCrba(*m, d2, q, v, tau)), 1e-10);
+  }
+}
