@@ -52,6 +52,13 @@ if(ANTHRODYN_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if((ANTHRODYN_SANITIZE OR ANTHRODYN_FUZZ) AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # Round like GCC in ISO C++ mode (no a*b+c -> fma contraction): the example-file tests
+  # (ModelIo/Urdf.ExampleFileIsCurrent) compare the generated model with data/ bit for bit,
+  # and clang's default -ffp-contract=on changes the last bits of the segment inertias.
+  add_compile_options(-ffp-contract=off)
+endif()
+
 add_subdirectory(core)
 
 if(EMSCRIPTEN)
