@@ -18,7 +18,8 @@
 //                                  is total and fixed; the cost is then linear in K.
 //   Step_Euler, Step_RK4           one Simulator::step (dt = 1 ms, ABA, no gravity, limits
 //                                  off, every root moving up at 0.5 m/s: no contact or limit
-//                                  events, so every step costs the same)
+//                                  events, so every step costs the same; reset to the start
+//                                  state every 1000 steps)
 #pragma once
 
 #include <cstdlib>
@@ -145,8 +146,21 @@ struct StepCase : Case {
     for (int h = 0; h < K; ++h) v0[kHumanDofs * h + 2] = 0.5;
     sim.setState(sim.q(), v0);
   }
-  void run() override { sim.step(1); }
+  // Back to the initial state every 1000 steps (1 s of simulated time; the reset costs
+  // well under 0.1% of the steps): the timed state stays bounded however long the harness
+  // runs. Without it the WebAssembly build traps ("memory access out of bounds") after some
+  // 10^4 Euler steps of one human, which the native build does not: see docs/benchmarks.md.
+  void run() override {
+    sim.step(1);
+    if (++steps_ == 1000) {
+      sim.reset();
+      steps_ = 0;
+    }
+  }
   const double* out() const override { return sim.q().data(); }
+
+ private:
+  int steps_ = 0;
 };
 
 inline int suffixInt(const std::string& name, const std::string& prefix) {
