@@ -5,6 +5,10 @@
 //   build-soak/native-bench/anthrodyn_bench --benchmark_filter=Soak
 //   ANTHRODYN_SOAK_STEPS=20000 build-soak/native-bench/anthrodyn_bench --benchmark_filter=Soak   # short
 //
+// Result (2026-12-12, shared 2-core machine, nice 10, load 4..13): 10^6 steps, 68.5 s CPU
+// (550 s wall), humans 8..12, 596 rebuilds (298 adds, 298 removes), 91667 locks, 90156
+// unlocks, RSS 7.29 MB after warm-up -> 7.80 MB at the end (max 8.38, +0.52 MB), worst
+// free-phase drift |dp| 1.09 kg m/s, |dL| 1.56 kg m^2/s, energy gain -8% (always lost).
 // Counters: RSS after warm-up, at the end and the maximum after warm-up [MB]; worst
 // momentum drift and energy gain over the free weightless phases (definitions in
 // tests/soak.hpp); humans, rebuilds, locks. An exception (e.g. the simulator's
