@@ -32,6 +32,11 @@ while [ $# -gt 0 ]; do
   shift
 done
 JOBS=${JOBS:-2}
+# Build directories: BENCH_NATIVE_BUILD (default build-bench) and BENCH_WASM_BUILD (default
+# build-wasm-bench). scripts/test.sh points them at its own build/ and build-wasm/ (the same
+# Release / emcmake configuration), so the CI smoke run compiles only the harnesses.
+NATIVE_BUILD=${BENCH_NATIVE_BUILD:-build-bench}
+WASM_BUILD=${BENCH_WASM_BUILD:-build-wasm-bench}
 export NODE_PATH=${NODE_PATH:-/usr/share/nodejs}   # Debian's emscripten needs its node modules
 stage() { printf '\n---- bench: %s (%s)\n' "$1" "$(date -u +%H:%M:%S)"; }
 LOAD_START=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -39,25 +44,25 @@ mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
 
 # ---- builds (not part of the timed run) -----------------------------------------------
-stage "native build (build-bench/, Release)"
-if [ ! -f build-bench/CMakeCache.txt ]; then
-  cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_BUILD_TESTS=OFF >/dev/null
+stage "native build ($NATIVE_BUILD/, Release)"
+if [ ! -f $NATIVE_BUILD/CMakeCache.txt ]; then
+  cmake -S . -B $NATIVE_BUILD -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_BUILD_TESTS=OFF >/dev/null
 fi
-cmake --build build-bench -j"$JOBS" --target anthrodyn_core
+cmake --build $NATIVE_BUILD -j"$JOBS" --target anthrodyn_core
 # Flags the project gives native code (top-level CMakeLists.txt: -O3 -DNDEBUG, and
 # -march=x86-64-v3 when ANTHRODYN_NATIVE_ARCH) for the binaries compiled here directly.
 NATIVE_FLAGS=(-std=c++17 -O3 -DNDEBUG)
-if grep -q '^ANTHRODYN_NATIVE_ARCH:BOOL=ON' build-bench/CMakeCache.txt; then NATIVE_FLAGS+=(-march=x86-64-v3); fi
+if grep -q '^ANTHRODYN_NATIVE_ARCH:BOOL=ON' $NATIVE_BUILD/CMakeCache.txt; then NATIVE_FLAGS+=(-march=x86-64-v3); fi
 NATIVE_LIBS=()
-if ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1 && grep -q '^TINYXML2_LIBRARY:FILEPATH=/' build-bench/CMakeCache.txt; then
+if ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1 && grep -q '^TINYXML2_LIBRARY:FILEPATH=/' $NATIVE_BUILD/CMakeCache.txt; then
   NATIVE_LIBS+=(-ltinyxml2)
 fi
-CORE_LIB=build-bench/core/libanthrodyn_core.a
-BENCH_BIN=build-bench/native-bench/anthrodyn_bench
-if ! cmake --build build-bench -j"$JOBS" --target anthrodyn_bench; then
+CORE_LIB=$NATIVE_BUILD/core/libanthrodyn_core.a
+BENCH_BIN=$NATIVE_BUILD/native-bench/anthrodyn_bench
+if ! cmake --build $NATIVE_BUILD -j"$JOBS" --target anthrodyn_bench; then
   # anthrodyn_bench also holds other benchmark files (peer engines, ...): if one of them
   # does not build, the scaling cases still run, from a binary of bench_scaling.cpp alone.
-  BENCH_BIN=build-bench/anthrodyn_scaling_bench
+  BENCH_BIN=$NATIVE_BUILD/anthrodyn_scaling_bench
   echo "bench: target anthrodyn_bench failed to build (see above); using $BENCH_BIN (native-bench/bench_scaling.cpp alone)"
   if [ ! -x "$BENCH_BIN" ] || [ "$CORE_LIB" -nt "$BENCH_BIN" ] || [ native-bench/bench_scaling.cpp -nt "$BENCH_BIN" ] || \
      [ native-bench/portable/cases.hpp -nt "$BENCH_BIN" ]; then
@@ -68,7 +73,7 @@ fi
 [ -x "$BENCH_BIN" ] || { echo "bench: $BENCH_BIN was not built (Google Benchmark missing?)" >&2; exit 1; }
 
 # The portable harness natively: one translation unit, the same flags, the same core library.
-PORTABLE_NATIVE=build-bench/anthrodyn_portable_bench
+PORTABLE_NATIVE=$NATIVE_BUILD/anthrodyn_portable_bench
 if [ ! -x "$PORTABLE_NATIVE" ] || [ "$CORE_LIB" -nt "$PORTABLE_NATIVE" ] || \
    [ native-bench/portable/bench.cpp -nt "$PORTABLE_NATIVE" ] || [ native-bench/portable/cases.hpp -nt "$PORTABLE_NATIVE" ]; then
   echo "c++ ${NATIVE_FLAGS[*]} native-bench/portable/bench.cpp -> $PORTABLE_NATIVE"
@@ -78,15 +83,15 @@ fi
 
 WASM=0
 if command -v emcmake >/dev/null && command -v emcc >/dev/null && command -v node >/dev/null; then
-  stage "wasm build (build-wasm-bench/, emscripten, -O3)"
-  if [ ! -f build-wasm-bench/CMakeCache.txt ]; then
+  stage "wasm build ($WASM_BUILD/, emscripten, -O3)"
+  if [ ! -f $WASM_BUILD/CMakeCache.txt ]; then
     json_dir=$(dirname "$(dpkg -L nlohmann-json3-dev 2>/dev/null | grep 'nlohmann_jsonConfig.cmake$' | head -1)")
-    emcmake cmake -S . -B build-wasm-bench -DCMAKE_BUILD_TYPE=Release \
+    emcmake cmake -S . -B $WASM_BUILD -DCMAKE_BUILD_TYPE=Release \
       -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
   wasm_targets=(anthrodyn_portable_bench)
   if [ "${BENCH_SIMD:-1}" != 0 ]; then wasm_targets+=(anthrodyn_portable_bench_simd); fi
-  cmake --build build-wasm-bench -j"$JOBS" --target "${wasm_targets[@]}"
+  cmake --build $WASM_BUILD -j"$JOBS" --target "${wasm_targets[@]}"
   WASM=1
 else
   echo "bench: emscripten (emcmake/emcc) or node not found: the WASM part is skipped"
@@ -113,10 +118,10 @@ stage "portable harness, native"
 rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_simd.jsonl"
 if [ "$WASM" = 1 ]; then
   stage "portable harness, WebAssembly under Node $(node --version)"
-  node build-wasm-bench/wasm/anthrodyn_portable_bench.js "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_wasm.jsonl" || fail=1
-  if [ -f build-wasm-bench/wasm/anthrodyn_portable_bench_simd.js ] && [ "${BENCH_SIMD:-1}" != 0 ]; then
+  node $WASM_BUILD/wasm/anthrodyn_portable_bench.js "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_wasm.jsonl" || fail=1
+  if [ -f $WASM_BUILD/wasm/anthrodyn_portable_bench_simd.js ] && [ "${BENCH_SIMD:-1}" != 0 ]; then
     stage "portable harness, WebAssembly -msimd128"
-    node build-wasm-bench/wasm/anthrodyn_portable_bench_simd.js "${PORTABLE_ARGS[@]}" --label wasm_simd128 \
+    node $WASM_BUILD/wasm/anthrodyn_portable_bench_simd.js "${PORTABLE_ARGS[@]}" --label wasm_simd128 \
       | tee "$OUT/portable_wasm_simd.jsonl" || fail=1
   fi
 fi

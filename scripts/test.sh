@@ -45,4 +45,12 @@ if [ -x scripts/web.sh ]; then
   scripts/web.sh test
 fi
 
+# Smoke run of every benchmark case (native Google Benchmark + portable harness natively and
+# as WebAssembly under Node): catches a case that throws or a harness that no longer builds.
+# Reuses build/ and build-wasm/, so only the two harness programs are compiled here. No
+# timing is asserted (speed targets live in native-bench/, docs/benchmarks.md).
+stage "benchmark smoke (scripts/bench.sh --quick)"
+BENCH_NATIVE_BUILD=build BENCH_WASM_BUILD=build-wasm BENCH_SIMD=0 JOBS="$JOBS" \
+  scripts/bench.sh --quick --out build/bench-quick
+
 stage "all test stages passed"
