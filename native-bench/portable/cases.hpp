@@ -143,13 +143,16 @@ struct StepCase : Case {
     sim.setGravity(Vec3::Zero());
     sim.setLimitsEnabled(false);
     VecX v0 = VecX::Zero(sim.model().nv);
-    for (int h = 0; h < K; ++h) v0[kHumanDofs * h + 2] = 0.5;
+    // Free-root velocity is the body-frame twist [w; v] (docs/conventions.md): entry 5 is
+    // v_z, straight up for the upright neutral pelvis. (Entry 2, w_z, used before, spun
+    // every human about its vertical axis instead; with limits off a spinning human
+    // drifts into an Euler-joint gimbal lock after ~1e5 Euler steps and the NaN guard stops it.)
+    for (int h = 0; h < K; ++h) v0[kHumanDofs * h + 5] = 0.5;
     sim.setState(sim.q(), v0);
   }
   // Back to the initial state every 1000 steps (1 s of simulated time; the reset costs
   // well under 0.1% of the steps): the timed state stays bounded however long the harness
-  // runs. Without it the WebAssembly build traps ("memory access out of bounds") after some
-  // 10^4 Euler steps of one human, which the native build does not: see docs/benchmarks.md.
+  // runs.
   void run() override {
     sim.step(1);
     if (++steps_ == 1000) {
