@@ -92,21 +92,7 @@ const VecX& aba(const Model& model, Data& data, const VecX& q, const VecX& v, co
     const int b = data.groups[g], e = data.groups[g + 1];
     // Pass 1 (root to leaves): velocities, velocity-product accelerations, bias forces.
     for (int i = b; i < e; ++i) {
-      jointKinematics(model, data, i, q, v.data());
-      const int p = model.parent[i];
-      const Transform& Xup = data.Xup[i];
-      if (p < 0) {
-        data.X0[i] = Xup;
-        data.v[i] = data.vJ[i];
-      } else {
-        data.X0[i] = Xup * data.X0[p];
-        data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
-      }
-      data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
-      const Inertia& I = model.inertia[i];
-      data.IA[i] = I.matrix();
-      data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
-      if (fext) data.pA[i] -= (*fext)[i];
+      detail::velocityStep(model, data, i, q, v, fext);
     }
     // Pass 2 (leaves to root): articulated-body inertias IA and bias forces pA.
     for (int i = e - 1; i >= b; --i) {

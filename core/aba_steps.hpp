@@ -6,7 +6,10 @@
 
 #include <cmath>
 
+#include "core/data.hpp"
 #include "core/joint.hpp"
+#include "core/kinematics.hpp"
+#include "core/rnea.hpp"
 
 namespace anthrodyn::detail {
 
@@ -16,6 +19,28 @@ template <int N>
 using MatNN = Eigen::Matrix<double, N, N>;
 template <int N>
 using VecN = Eigen::Matrix<double, N, 1>;
+
+/// Pass 1 for body i (RBDA Table 7.1), the same in ABA and hybrid dynamics: joint
+/// kinematics (Xup, S, vJ, c_J), X0, v_i = Xup v_p + S qd, c_i = c_J + v_i x vJ,
+/// IA_i = I_i and pA_i = v_i x* I_i v_i - f_ext,i.
+inline void velocityStep(const Model& model, Data& data, int i, const VecX& q, const VecX& v,
+                         const ExternalForces* fext) {
+  jointKinematics(model, data, i, q, v.data());
+  const int p = model.parent[i];
+  const Transform& Xup = data.Xup[i];
+  if (p < 0) {
+    data.X0[i] = Xup;
+    data.v[i] = data.vJ[i];
+  } else {
+    data.X0[i] = Xup * data.X0[p];
+    data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
+  }
+  data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
+  const Inertia& I = model.inertia[i];
+  data.IA[i] = I.matrix();
+  data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
+  if (fext) data.pA[i] -= (*fext)[i];
+}
 
 /// Joints whose motion subspace has a zero linear part, S = [s; 0] (child coordinates):
 /// revolute, universal, Euler and spherical. Their products with S touch only the

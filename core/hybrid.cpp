@@ -96,22 +96,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
     // Pass 1 (root to leaves): kinematics, bias forces and the prescribed accelerations
     // folded into the velocity-product term c'_i = c_i + S_P qdd_P (RBDA sec. 9.2).
     for (int i = b; i < e; ++i) {
-      jointKinematics(model, data, i, q, v.data());
-      const int p = model.parent[i];
-      const Transform& Xup = data.Xup[i];
-      if (p < 0) {
-        data.X0[i] = Xup;
-        data.v[i] = data.vJ[i];
-      } else {
-        data.X0[i] = Xup * data.X0[p];
-        data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
-      }
-      data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
-      const Inertia& I = model.inertia[i];
-      data.IA[i] = I.matrix();
-      data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
-      if (fext) data.pA[i] -= (*fext)[i];
-
+      detail::velocityStep(model, data, i, q, v, fext);
       const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
       Motion cp = data.c[i];
       int nf = 0;

@@ -235,8 +235,12 @@ TEST(Lagrange, JointForceBasesAreDualWithLinearRowsFirst) {
       const char* name = jointTypeName(J.type);
       ASSERT_EQ(F.cols(), J.nv) << name;
       ASSERT_EQ(T.cols(), 6 - J.nv) << name;
-      if (J.nv > 0) EXPECT_LT((S.transpose() * F - MatX::Identity(J.nv, J.nv)).norm(), 1e-12) << name;
-      if (J.nv > 0 && J.nv < 6) EXPECT_LT((T.transpose() * S).norm(), 1e-12) << name;
+      if (J.nv > 0) {
+        EXPECT_LT((S.transpose() * F - MatX::Identity(J.nv, J.nv)).norm(), 1e-12) << name;
+      }
+      if (J.nv > 0 && J.nv < 6) {
+        EXPECT_LT((T.transpose() * S).norm(), 1e-12) << name;
+      }
       Mat6 FT;
       FT.leftCols(J.nv) = F;
       FT.rightCols(6 - J.nv) = T;
@@ -275,9 +279,15 @@ TEST(Lagrange, PrescriptionChangesBetweenCallsOnTheHuman) {
     if (step == 3) lag.releaseDof(shoulder);
     if (step == 5) lag.releaseAllDofs();
     const VecX a = lag.forwardDynamics(model, q, v, tau);
-    if (lag.isPrescribed(wrist)) EXPECT_NEAR(a[wrist], 0.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
-    if (lag.isPrescribed(shoulder)) EXPECT_NEAR(a[shoulder], -1.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
-    if (lag.isPrescribed(knee)) EXPECT_NEAR(a[knee], 2.0, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    if (lag.isPrescribed(wrist)) {
+      EXPECT_NEAR(a[wrist], 0.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    }
+    if (lag.isPrescribed(shoulder)) {
+      EXPECT_NEAR(a[shoulder], -1.5, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    }
+    if (lag.isPrescribed(knee)) {
+      EXPECT_NEAR(a[knee], 2.0, 1e-9 * (1.0 + a.norm())) << "step " << step;
+    }
     if (step == 0 || step == 5) {
       EXPECT_LT(relDiff(a, aba(model, d, q, v, tau)), 1e-9) << "step " << step;
     } else {
