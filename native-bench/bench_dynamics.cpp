@@ -12,28 +12,15 @@
 
 #include "core/anthrodyn.hpp"
 #include "core/test_models.hpp"
+#include "native-bench/portable/cases.hpp"
 
 namespace {
 
 using namespace anthrodyn;
 
-struct Fixture {
-  Model model;
-  Data data;
-  VecX q, v, tau, a;
-  explicit Fixture(bool split) : model(makeHumanoidTree(split)), data(model) {
-    std::mt19937 rng(42);
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    q = model.randomConfiguration(rng);
-    v.resize(model.nv);
-    tau.resize(model.nv);
-    a.resize(model.nv);
-    for (int k = 0; k < model.nv; ++k) {
-      v[k] = U(rng);
-      tau[k] = 10.0 * U(rng);
-      a[k] = U(rng);
-    }
-  }
+// The same random state as the scaling cases (seed 42), on the humanoid tree.
+struct Fixture : bench::detail::SceneState {
+  explicit Fixture(bool split) : SceneState(makeHumanoidTree(split)) {}
 };
 
 void setCounters(benchmark::State& state, const Model& model) {

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdlib>
+#include <utility>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -63,7 +64,8 @@ struct SceneState {
   Model model;
   Data data;
   VecX q, v, tau, a;
-  explicit SceneState(int K) : model(scene(K)), data(model) {
+  explicit SceneState(int K) : SceneState(scene(K)) {}
+  explicit SceneState(Model m) : model(std::move(m)), data(model) {
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     q = model.randomConfiguration(rng);
