@@ -16,6 +16,12 @@ option(ANTHRODYN_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSaniti
 option(ANTHRODYN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 option(ANTHRODYN_BUILD_TESTS "Build GoogleTest tests" ON)
 option(ANTHRODYN_BUILD_BENCH "Build Google Benchmark cases" ON)
+# Precompiled headers: Eigen and the engine's common headers for the core, plus GoogleTest
+# and tests/util.hpp (the umbrella header) for the tests, parsed once per build instead of
+# once per file: parsing them is ~40 % of a test file's compile at -O3 (8 of 19 s CPU for
+# tests/test_simulator.cpp with GCC 12). OFF gives the plain build (e.g. to check that every
+# file includes what it uses); with ccache set CCACHE_SLOPPINESS=pch_defines,time_macros.
+option(ANTHRODYN_PCH "Precompiled headers for the core and the tests" ON)
 
 if(EMSCRIPTEN)
   set(ANTHRODYN_BUILD_TESTS OFF)
@@ -59,39 +65,33 @@ if((ANTHRODYN_SANITIZE OR ANTHRODYN_FUZZ) AND CMAKE_CXX_COMPILER_ID STREQUAL "Cl
   add_compile_options(-ffp-contract=off)
 endif()
 
+if((ANTHRODYN_SANITIZE OR ANTHRODYN_FUZZ) AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # GCC defines __SANITIZE_ADDRESS__ under -fsanitize=address; clang 14 does not. The
+  # allocation counter (tests/alloc_counter.hpp) tests it to leave malloc to ASan
+  # (interposed, glibc's free of ASan memory aborts: "free(): invalid size"), and Eigen and
+  # libstdc++ read it too, so it is defined for every target, as GCC does (one definition for
+  # the core and the tests alike, and one for the tests' precompiled header).
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS "-fsanitize=address")
+  set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=address")
+  check_cxx_source_compiles("#ifndef __SANITIZE_ADDRESS__\n#error\n#endif\nint main() {}" ANTHRODYN_CXX_DEFINES_SANITIZE_ADDRESS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(NOT ANTHRODYN_CXX_DEFINES_SANITIZE_ADDRESS)
+    add_compile_definitions(__SANITIZE_ADDRESS__=1)
+  endif()
+endif()
+
 add_subdirectory(core)
 
 if(EMSCRIPTEN)
   add_subdirectory(wasm)
 else()
   add_subdirectory(apps/cli)
+  add_subdirectory(tests/web)  # native_reference (EXCLUDE_FROM_ALL) for the web tests
   if(ANTHRODYN_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
-    if((ANTHRODYN_SANITIZE OR ANTHRODYN_FUZZ) AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-      # GCC defines __SANITIZE_ADDRESS__ under -fsanitize=address; clang 14 does not. The
-      # allocation counter (tests/alloc_counter.hpp) tests it to leave malloc to ASan
-      # (interposed, glibc's free of ASan memory aborts: "free(): invalid size"), so the
-      # test executables that include it get the macro.
-      include(CheckCXXSourceCompiles)
-      set(CMAKE_REQUIRED_FLAGS "-fsanitize=address")
-      set(CMAKE_REQUIRED_LINK_OPTIONS "-fsanitize=address")
-      check_cxx_source_compiles("#ifndef __SANITIZE_ADDRESS__\n#error\n#endif\nint main() {}" ANTHRODYN_CXX_DEFINES_SANITIZE_ADDRESS)
-      unset(CMAKE_REQUIRED_FLAGS)
-      unset(CMAKE_REQUIRED_LINK_OPTIONS)
-      if(NOT ANTHRODYN_CXX_DEFINES_SANITIZE_ADDRESS)
-        get_property(anthrodyn_test_targets DIRECTORY tests PROPERTY BUILDSYSTEM_TARGETS)
-        foreach(t ${anthrodyn_test_targets})
-          get_target_property(srcs ${t} SOURCES)
-          foreach(src ${srcs})
-            file(READ ${src} text)
-            if(text MATCHES "alloc_counter\\.hpp")
-              target_compile_definitions(${t} PRIVATE __SANITIZE_ADDRESS__=1)
-            endif()
-          endforeach()
-        endforeach()
-      endif()
-    endif()
   endif()
   if(ANTHRODYN_BUILD_BENCH)
     add_subdirectory(native-bench)

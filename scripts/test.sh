@@ -42,7 +42,8 @@ fi
 
 if [ -x scripts/web.sh ]; then
   stage "WebAssembly build and web tests"
-  scripts/web.sh test
+  # The web tests' native reference reuses build/ (no second native compile of the core).
+  WEB_NATIVE_BUILD=build JOBS="$JOBS" scripts/web.sh test
 fi
 
 # Smoke run of every benchmark case (native Google Benchmark + portable harness natively and

@@ -43,20 +43,19 @@ bundle() {
 }
 
 native_reference() {
-  stage "native reference (g++, the native core)"
-  if [ ! -f build-webnative/Makefile ]; then
-    cmake -S . -B build-webnative -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_BUILD_TESTS=OFF \
+  # The native side of tests/web/node/dynamics.test.mjs, built by CMake against the core of a
+  # native tree with that tree's flags: WEB_NATIVE_BUILD names one to reuse (scripts/test.sh
+  # passes build/, so CI compiles the core once natively); by default a portable one in
+  # build-webnative/.
+  local nb=${WEB_NATIVE_BUILD:-build-webnative}
+  stage "native reference (the native core of $nb/)"
+  if [ ! -f "$nb/CMakeCache.txt" ]; then
+    cmake -S . -B "$nb" -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_BUILD_TESTS=OFF \
       -DANTHRODYN_BUILD_BENCH=OFF -DANTHRODYN_NATIVE_ARCH=OFF >/dev/null
   fi
-  cmake --build build-webnative --target anthrodyn_core -j"$JOBS"
-  local libs=()
-  if [ -e /usr/lib/x86_64-linux-gnu/libtinyxml2.so ] || ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1; then libs+=(-ltinyxml2); fi
-  if [ ! build-webnative/native_reference -nt tests/web/native_reference.cpp ] || \
-     [ build-webnative/core/libanthrodyn_core.a -nt build-webnative/native_reference ]; then
-    g++ -std=c++17 -O2 -I. -I/usr/include/eigen3 tests/web/native_reference.cpp \
-      build-webnative/core/libanthrodyn_core.a "${libs[@]}" -o build-webnative/native_reference
-  fi
-  build-webnative/native_reference build-webnative/native_reference.json
+  cmake --build "$nb" --target native_reference -j"$JOBS"
+  "$nb/native_reference" "$nb/native_reference.json"
+  export ANTHRODYN_NATIVE_REFERENCE="$PWD/$nb/native_reference.json"
 }
 
 cmd=${1:-build}

@@ -1,12 +1,13 @@
 // The wasm build computes the same dynamics as the native build: forward dynamics (ABA and
 // CRBA) and one Simulator step (Euler, RK4) on the same scenes and states, to 1e-12.
 //
-// build-webnative/native_reference.json is written by tests/web/native_reference.cpp
-// (built with g++ against the native core by scripts/web.sh test, without -march so both
-// builds use plain IEEE double arithmetic without FMA contraction differences on purpose).
-// Tolerance: |wasm - native| <= 1e-12 * (1 + max|native|) per vector. Both builds run the
-// same source; differences come only from compiler choices (operation order, libm), a few
-// ulps amplified by the conditioning of the mass matrix.
+// The reference (ANTHRODYN_NATIVE_REFERENCE, by default build-webnative/native_reference.json)
+// is written by tests/web/native_reference.cpp, built by scripts/web.sh test against the core
+// of a native tree (scripts/test.sh: build/, x86-64-v3 where the machine runs it; else the
+// portable build-webnative/). C++ is compiled in ISO mode, so neither build contracts a*b+c
+// into an FMA. Tolerance: |wasm - native| <= 1e-12 * (1 + max|native|) per vector. Both builds
+// run the same source; differences come only from compiler choices (operation order, SIMD
+// width, libm), a few ulps amplified by the conditioning of the mass matrix (docs/web.md).
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
