@@ -2,10 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <cmath>
+#include <cstdio>
 
 #include "core/algorithms/aba.hpp"
 #include "core/human/human.hpp"
@@ -15,28 +13,12 @@
 #include "core/sim/simulator.hpp"
 #include "tests/util.hpp"
 
+// Counts operator new AND malloc (Eigen's dynamic temporaries come from malloc). It leaves
+// an anonymous namespace open: closed at the end of this file.
+#include "tests/alloc_counter.hpp"
+
 using namespace anthrodyn;
 using anthrodyn::test::relDiff;
-
-// ---- allocation counter (this executable only) -----------------------------------------
-// The replacement operator new below is malloc-based, so free() in operator delete is the
-// matching release; GCC 12 cannot see that through inlining and warns.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -84,13 +66,24 @@ TEST(Simulator, FreeFallCentreOfMassIsParabolic) {
 
 TEST(Simulator, TorqueModeAppliesTorque) {
   auto sim = humanoidSim(3);
-  const int d = sim->dofIndex(sim->model().dof_names[10]);
+  const Model& m = sim->model();
+  const int d = sim->dofIndex(m.dof_names[10]);
   sim->setControl(d, ControlMode::Torque, 5.0);
+  const VecX q0 = sim->q(), v0 = sim->v();
   sim->step(1);
-  EXPECT_EQ(sim->jointTorques()[d], 5.0);
-  // The reported accelerations satisfy the equations of motion with the reported torques:
-  // RNEA with them must reproduce jointTorques (to rounding, 1e-9 relative).
   EXPECT_EQ(sim->controlMode(d), ControlMode::Torque);
+  EXPECT_EQ(sim->prescribedDofs(), 0);  // infinite limits, nothing prescribed
+  // The applied generalized forces: 5 N m on DOF d, zero on every other (free) DOF.
+  VecX applied = VecX::Zero(m.nv);
+  applied[d] = 5.0;
+  EXPECT_EQ(sim->jointTorques(), applied);
+  // The achieved accelerations (of the step's first evaluation, at the start-of-step state)
+  // satisfy the equations of motion with exactly these forces: RNEA(q0, v0, qdd) = applied.
+  // RNEA's rounding scales with its largest inertial term, ~ |M| |qdd| (cond(M) ~ 1e6 here).
+  Data data(m);
+  const VecX tau = rnea(m, data, q0, v0, sim->acceleration());
+  const double scale = std::max(1.0, rnea(m, data, q0, VecX::Zero(m.nv), sim->acceleration()).cwiseAbs().maxCoeff());
+  EXPECT_LT((tau - applied).cwiseAbs().maxCoeff(), 1e-10 * scale) << "scale " << scale;
 }
 
 TEST(Simulator, ExternalForceChangesMomentumAtTheGivenRate) {
@@ -155,6 +148,7 @@ TEST(Simulator, CheckedSetters) {
   EXPECT_THROW(sim->setState(sim->q(), VecX::Zero(nv + 1)), std::invalid_argument);
   try {
     sim->setControl(nv + 3, ControlMode::Torque, 1.0);
+    ADD_FAILURE() << "setControl(nv + 3) did not throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("must be in [0, " + std::to_string(nv - 1) + "]"), std::string::npos);
   }
@@ -236,12 +230,16 @@ TEST(SimulatorControl, AllJointDofsPrescribedTorquesEqualRnea) {
   Data d(sim->model());
   const VecX tau = rnea(sim->model(), d, q0, v0, sim->acceleration());
   EXPECT_LT(relDiff(sim->jointTorques(), tau), 1e-9);
-  // The internal forces: S^T f_i is the joint torque of every joint.
+  // The internal forces: the whole spatial force every joint transmits (not only its
+  // S^T f component, the joint torque) is RNEA's Data::f at the start-of-step state and
+  // the step's accelerations, including the free root's (which carries no force: f_0 = 0
+  // up to rounding, so the scale is the largest joint force).
   const Model& m = sim->model();
-  for (int i = 1; i < m.nbodies(); ++i) {
-    const VecX ti = d.S[i].transpose() * sim->jointForces()[i];
-    EXPECT_LT(relDiff(ti, VecX(tau.segment(m.idx_v[i], m.joints[i].nv))), 1e-9);
-  }
+  double fmax = 1.0;
+  for (int i = 0; i < m.nbodies(); ++i) fmax = std::max(fmax, d.f[i].norm());
+  for (int i = 0; i < m.nbodies(); ++i)
+    EXPECT_LT((sim->jointForces()[i] - d.f[i]).norm(), 1e-9 * fmax) << m.body_names[i];
+  EXPECT_LT(d.f[0].norm(), 1e-9 * fmax);
 }
 
 TEST(SimulatorControl, LockedDofsDoNotMoveFor10Seconds) {
@@ -263,7 +261,11 @@ TEST(SimulatorControl, LockedDofsDoNotMoveFor10Seconds) {
     qlock[j] = sim->q()[m.qIndexOfDof(locked[j])];
   }
   EXPECT_EQ(sim->activeDofs(), m.nv - static_cast<int>(locked.size()));
-  EXPECT_LT(sim->activeBodies(), m.nbodies() + 2);
+  // docs/control.md: the locked elbow (5) and the fully locked shoulder (10) are welds,
+  // their bodies merged into the parents (-2); the shoulder with its middle axis locked (4)
+  // becomes its two outer axes through one massless link (+1); the wrist with its first
+  // axis locked (6) becomes one revolute joint (+0).
+  EXPECT_EQ(sim->activeBodies(), m.nbodies() - 1);
   sim->setLimitsEnabled(false);
   sim->step(10000);  // 10 s at 1 ms, gravity on, tumbling
   for (size_t j = 0; j < locked.size(); ++j) {
@@ -474,35 +476,19 @@ TEST(SimulatorControl, BadControlInputsThrowWithAMessage) {
   expectMsg([&] { sim->setAngleTrajectory(10, nullptr); }, "must not be empty");
   expectMsg([&] { sim->setAngleTrajectory(1, [](double) { return 0.0; }); }, "no angle coordinate");
   expectMsg([&] { sim->setTrackingTimeConstant(-1.0); }, "must be in (0, 10]");
-  // A trajectory that turns NaN during the run stops the step with a runtime error.
+  // A trajectory that turns NaN during the run stops the step with a runtime error. Step 1
+  // (t in [0, 1] ms) reads the trajectory up to t + h = 1.1 ms (central differences, h =
+  // 0.1 ms); step 2 reads 1.6 ms at its second stage and throws. The state must then be
+  // exactly the one after step 1: a twin with a finite trajectory equal to it there.
+  auto twin = humanoidSim(48);
   sim->setAngleTrajectory(10, [](double t) { return t > 0.0015 ? NAN : 0.0; });
-  const VecX q = sim->q();
+  twin->setAngleTrajectory(10, [](double) { return 0.0; });
   EXPECT_THROW(sim->step(5), std::runtime_error);
-  EXPECT_TRUE(sim->q().allFinite());
-}
-
-TEST(SimulatorControl, StepDoesNotAllocate) {
-  for (int variant = 0; variant < 4; ++variant) {
-    auto sim = humanoidSim(50);
-    const Model& m = sim->model();
-    if (variant & 1) sim->setAccelerationSolver(AccelerationSolver::TestForce);
-    if (variant & 2) sim->setAlgorithm(Algorithm::Lagrange);
-    sim->setIntegrator(variant == 1 ? IntegratorType::SemiImplicitEuler : IntegratorType::RK4);
-    sim->setControl(m.idx_v[5], ControlMode::Locked);
-    sim->setControl(m.idx_v[4] + 1, ControlMode::Locked);
-    sim->setControl(m.idx_v[8], ControlMode::Angle, 0.4);
-    sim->setAngleTrajectory(m.idx_v[11], [](double t) { return 0.3 * std::sin(t); });
-    sim->setControl(m.idx_v[7], ControlMode::Velocity, 0.5);
-    sim->setControl(m.idx_v[1], ControlMode::Acceleration, 0.5);
-    sim->setControl(m.idx_v[3], ControlMode::Torque, 2.0);
-    sim->setExternalForce(2, Vec3(0.1, 0, 0), Vec3(0, 5, 0));
-    sim->step(2);  // warm-up
-    g_allocations = 0;
-    g_counting = true;
-    sim->step(20);
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << "variant " << variant;
-  }
+  twin->step(1);
+  EXPECT_EQ(sim->time(), twin->time());
+  EXPECT_EQ(sim->q(), twin->q());
+  EXPECT_EQ(sim->v(), twin->v());
+  EXPECT_GT(relDiff(sim->q(), humanoidSim(48)->q()), 1e-6);  // step 1 moved it: the comparison is not vacuous
 }
 
 TEST(SimulatorControl, RandomTreeLocksEqualPrescribedZeroAcceleration) {
@@ -588,16 +574,41 @@ TEST(SimulatorControl, CrbaAgreesWithAbaUnderControlsLocksAndLimits) {
   }
 }
 
-TEST(SimulatorControl, StepDoesNotAllocateWithCrba) {
-  for (AccelerationSolver s : {AccelerationSolver::Hybrid, AccelerationSolver::TestForce}) {
-    auto sim = controlledHumanoid(Algorithm::CRBA, s);
-    sim->step(2);  // warm-up: the rebuild and CRBA's dense matrices
-    g_allocations = 0;
-    g_counting = true;
-    sim->step(20);
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << accelerationSolverName(s);
-  }
+// No allocation in Simulator::step (docs/control.md), counting operator new AND malloc
+// (tests/alloc_counter.hpp): every Algorithm x AccelerationSolver x integrator on the
+// controlled humanoid -- locks (a weld and partly locked joints), every control mode, an
+// angle trajectory, external forces (one on a merged body) and finite limits that engage
+// inside the counted steps.
+TEST(SimulatorControl, StepDoesNotAllocate) {
+  for (Algorithm alg : {Algorithm::ABA, Algorithm::CRBA, Algorithm::Lagrange})
+    for (AccelerationSolver s : {AccelerationSolver::Hybrid, AccelerationSolver::TestForce})
+      for (IntegratorType it : {IntegratorType::RK4, IntegratorType::SemiImplicitEuler}) {
+        const std::string what = std::string(algorithmName(alg)) + " " + accelerationSolverName(s) + " " +
+                                 integratorName(it);
+        auto sim = controlledHumanoid(alg, s);
+        sim->setIntegrator(it);
+        // Warm-up (the rebuild after the locks, CRBA's dense matrices), and the number of
+        // DOFs prescribed without limits (controls; with Lagrange also the kept locks).
+        sim->setLimitsEnabled(false);
+        sim->step(1);
+        const int controls = sim->prescribedDofs();
+        sim->setLimitsEnabled(true);
+        sim->step(1);
+        const int stages = it == IntegratorType::RK4 ? 4 : 1;
+        int limit_steps = 0, resolves = 0;
+        const Counts n = countAllocations([&] {
+          for (int k = 0; k < 30; ++k) {
+            sim->step(1);
+            limit_steps += sim->prescribedDofs() > controls;
+            resolves += sim->dynamicsSolves() - stages;
+          }
+        });
+        EXPECT_EQ(n.news, 0) << what << ": operator new in step()";
+        EXPECT_EQ(n.mallocs, 0) << what << ": malloc in step()";
+        EXPECT_GT(limit_steps, 10) << what << ": limits must be active in the counted steps";
+        std::printf("%s: limits active in %d of 30 steps, %d re-solves after a release\n", what.c_str(), limit_steps,
+                    resolves);
+      }
 }
 
 TEST(Simulator, SetAlgorithmThatCannotTakeTheModelChangesNothing) {
@@ -626,3 +637,5 @@ TEST(SimulatorControl, LockingUnderGravityConservesMomentum) {
     EXPECT_LT((sim->momentumWorld() - h0).norm(), 1e-12 * h0.norm()) << algorithmName(alg);
   }
 }
+
+}  // namespace (the anonymous namespace tests/alloc_counter.hpp leaves open)
