@@ -58,24 +58,32 @@ Vec3 pointAccelWorld(const Data& d, int b, const Vec3& p) {
   return d.X0[b].rotation() * (a.tail<3>() + a.head<3>().cross(p) + w.cross(vp));
 }
 
-/// A point/weld/pin between bodies A and B (B = -1: world), independently of
-/// lagrange_constraints.cpp: rows in joint space from kinematics.
+/// A point/weld/pin between bodies A and B (B = -1: world), or a trajectory row on A,
+/// independently of core/lagrange/constraints.cpp: rows in joint space from kinematics.
 struct RefConstraint {
+  enum Kind { Link, PointFollow, OrientationFollow };
   int A, B;
   Vec3 pA, pB;
   bool weld;
   unsigned axes;
+  Kind kind = Link;
+  /// PointFollow: the target point's world acceleration; OrientationFollow: the target's
+  /// world angular acceleration (d/dt of the world angular velocity).
+  Vec3 target_acc = Vec3::Zero();
+  int rows() const { return kind != Link ? 3 : weld ? 6 : __builtin_popcount(axes); }
 };
 
 /// Reduced dense KKT: [M -Jc^T; Jc 0] [qdd; lambda] = [tau - bias; -Jcdot v]. Jc built
-/// column by column from unit velocities through forwardKinematics.
+/// column by column from unit velocities through forwardKinematics. Link rows are B - A
+/// (point, then world angular velocity for welds); trajectory rows are A itself minus the
+/// target (point, or world angular velocity), so their Jcdot v carries -target_acc.
 void denseKkt(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
               const std::vector<RefConstraint>& cons, VecX& qdd, VecX& lambda) {
   Data d(model);
   const MatX M = crba(model, d, q);
   const VecX bias = biasForces(model, d, q, v);
   int l = 0;
-  for (const auto& c : cons) l += c.weld ? 6 : __builtin_popcount(c.axes);
+  for (const auto& c : cons) l += c.rows();
   MatX Jc(l, model.nv);
   VecX gvp(l);
   // Velocity-product part: accelerations with qdd = 0.
@@ -83,6 +91,16 @@ void denseKkt(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
   {
     int row = 0;
     for (const auto& c : cons) {
+      if (c.kind == RefConstraint::PointFollow) {
+        const Vec3 aA = pointAccelWorld(d, c.A, c.pA) - c.target_acc;
+        for (int k = 0; k < 3; ++k) gvp[row++] = aA[k];
+        continue;
+      }
+      if (c.kind == RefConstraint::OrientationFollow) {  // d/dt (R w) = R alpha
+        const Vec3 alA = d.X0[c.A].rotation() * d.a[c.A].head<3>() - c.target_acc;
+        for (int k = 0; k < 3; ++k) gvp[row++] = alA[k];
+        continue;
+      }
       const Vec3 aA = pointAccelWorld(d, c.A, c.pA);
       const Vec3 aB = c.B >= 0 ? pointAccelWorld(d, c.B, c.pB) : Vec3::Zero();
       for (int k = 0; k < 3; ++k)
@@ -100,6 +118,16 @@ void denseKkt(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
     forwardKinematics(model, d, q, e);
     int row = 0;
     for (const auto& c : cons) {
+      if (c.kind == RefConstraint::PointFollow) {
+        const Vec3 vA = bodyPointVelocityWorld(d, c.A, c.pA);
+        for (int k = 0; k < 3; ++k) Jc(row++, j) = vA[k];
+        continue;
+      }
+      if (c.kind == RefConstraint::OrientationFollow) {
+        const Vec3 wA = d.X0[c.A].rotation() * d.v[c.A].head<3>();
+        for (int k = 0; k < 3; ++k) Jc(row++, j) = wA[k];
+        continue;
+      }
       const Vec3 vA = bodyPointVelocityWorld(d, c.A, c.pA);
       const Vec3 vB = c.B >= 0 ? bodyPointVelocityWorld(d, c.B, c.pB) : Vec3::Zero();
       for (int k = 0; k < 3; ++k)
@@ -341,6 +369,58 @@ TEST(Lagrange, HumanWithHandsJoinedMatchesDenseKkt) {
   }
 }
 
+// A world pin and both trajectory kinds (3 rows each) on one human at a time t: the
+// accelerations and multipliers of a dense reduced KKT solve built from the targets'
+// accelerations alone (the position and velocity targets only enter the Baumgarte terms,
+// off here).
+TEST(Lagrange, WorldPinAndTrajectoriesMatchDenseKkt) {
+  const Model model = buildHuman(HumanParams{});
+  const int rh = model.bodyIndex("r_hand"), lf = model.bodyIndex("l_foot"), head = model.bodyIndex("head");
+  ASSERT_GE(rh, 0);
+  ASSERT_GE(lf, 0);
+  ASSERT_GE(head, 0);
+  auto point = [](double t) {
+    PointTarget s;
+    s.position = Vec3(0.2 * std::sin(3 * t), 0.1, 0.05 * t);
+    s.velocity = Vec3(0.6 * std::cos(3 * t), 0.0, 0.05);
+    s.acceleration = Vec3(-1.8 * std::sin(3 * t), 0.7 * std::cos(t), 0.5 + t);
+    return s;
+  };
+  auto orientation = [](double t) {
+    OrientationTarget o;
+    o.rotation = so3Exp(Vec3(0.1 * t, -0.2, 0.3));
+    o.angular_velocity = Vec3(0.1, 0.2 * t, 0.0);
+    o.angular_acceleration = Vec3(1.5 * std::sin(2 * t), -0.7, 0.4 * std::cos(t));
+    return o;
+  };
+  const Vec3 p_hand(0.0, 0.0, -0.08), p_foot(0.1, 0.0, -0.05);
+  LagrangeDynamics lag(model);
+  lag.setBaumgarte({0.0, 0.0});
+  lag.addWorldPin(rh, p_hand, Vec3(0.3, -0.4, 1.1));
+  lag.addPointTrajectory(lf, p_foot, point);
+  lag.addOrientationTrajectory(head, orientation);
+  ASSERT_EQ(lag.numConstraintRows(), 9);
+  std::mt19937 rng(44);
+  for (int trial = 0; trial < 3; ++trial) {
+    const double t = 0.37 + trial;
+    const VecX q = model.randomConfiguration(rng);
+    const VecX v = test::randomVector(rng, model.nv);
+    const VecX tau = test::randomVector(rng, model.nv, 10.0);
+    VecX qdd_ref, lam_ref;
+    denseKkt(model, q, v, tau,
+             {{rh, -1, p_hand, Vec3::Zero(), false, 7u},
+              {lf, -1, p_foot, Vec3::Zero(), false, 7u, RefConstraint::PointFollow, point(t).acceleration},
+              {head, -1, Vec3::Zero(), Vec3::Zero(), false, 7u, RefConstraint::OrientationFollow,
+               orientation(t).angular_acceleration}},
+             qdd_ref, lam_ref);
+    const VecX qdd = lag.forwardDynamics(model, q, v, tau, t);
+    // 39 DOF + 9 rows, dense LU vs the tree factorisation and Faure's rows: 1e-10 relative.
+    EXPECT_LT(relDiff(qdd, qdd_ref), 1e-10) << "trial " << trial;
+    EXPECT_LT(relDiff(lag.constraintForces(), lam_ref), 1e-10) << "trial " << trial;
+    EXPECT_GT(lam_ref.norm(), 1.0) << "trial " << trial;  // the rows carry real forces
+  }
+}
+
 TEST(Lagrange, RemovingConstraintsRestoresTreeDynamics) {
   const Model model = makeHumanoidTree();
   std::mt19937 rng(43);
@@ -402,17 +482,38 @@ TEST(Lagrange, TrajectoryMatchesAbaOverOneSecond) {
   }
 }
 
-TEST(Lagrange, PointTrajectoryIsFollowed) {
-  // A fixed-base arm (spherical shoulder, revolute elbow, universal wrist) whose hand point
-  // follows a smooth closed curve that starts at rest where the hand is. Reduced
-  // coordinates, RK4 at 1 ms for 1 s, the trajectory row evaluated at each RK4 stage time.
+namespace {
+
+/// A fixed-base arm: spherical shoulder, revolute elbow ("fore"), universal wrist ("hand").
+Model makeArm() {
   Model model;
   const Inertia I = Inertia::fromMassComInertia(1.5, Vec3(0, 0, -0.15), Vec3(0.02, 0.02, 0.004).asDiagonal());
   const int ua = model.addBody(-1, Joint::spherical(), Transform::translation(Vec3(0, 0, 1.4)), I, "upper", "shoulder");
   const int fa = model.addBody(ua, Joint::revolute(Vec3::UnitY()), Transform::translation(Vec3(0, 0, -0.3)), I,
                                "fore", "elbow");
-  const int hand = model.addBody(fa, Joint::universal(Vec3::UnitY(), Vec3::UnitX()),
-                                 Transform::translation(Vec3(0, 0, -0.3)), I, "hand", "wrist");
+  model.addBody(fa, Joint::universal(Vec3::UnitY(), Vec3::UnitX()), Transform::translation(Vec3(0, 0, -0.3)), I,
+                "hand", "wrist");
+  return model;
+}
+
+/// One RK4 step of the reduced dynamics with the trajectory rows at each stage time.
+void stepWithTrajectories(const Model& model, LagrangeDynamics& lag, IntegratorWorkspace& iw, VecX& q, VecX& v,
+                          const VecX& tau, double t0, double dt) {
+  static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};  // stepRK4 calls fd once per stage, in order
+  int stage = 0;
+  stepRK4(model, iw, q, v, dt, [&](const VecX& qs, const VecX& vs, VecX& a) {
+    a = lag.forwardDynamics(model, qs, vs, tau, t0 + kStage[stage++] * dt);
+  });
+}
+
+}  // namespace
+
+TEST(Lagrange, PointTrajectoryIsFollowed) {
+  // The arm's hand point follows a smooth closed curve that starts at rest where the hand
+  // is. Reduced coordinates, RK4 at 1 ms for 1 s, the trajectory row evaluated at each RK4
+  // stage time.
+  const Model model = makeArm();
+  const int fa = model.bodyIndex("fore"), hand = model.bodyIndex("hand");
   VecX q = model.neutral();
   q[model.idx_q[fa]] = 0.8;  // bent elbow: away from the straight-arm singularity
   VecX v = VecX::Zero(model.nv);
@@ -433,16 +534,112 @@ TEST(Lagrange, PointTrajectoryIsFollowed) {
   IntegratorWorkspace iw(model);
   const VecX tau = VecX::Zero(model.nv);
   const double dt = 1e-3;
-  static constexpr double kStage[4] = {0.0, 0.5, 0.5, 1.0};  // stepRK4 calls fd once per stage, in order
   double worst = 0.0;
   for (int k = 0; k < 1000; ++k) {
     const double t0 = k * dt;
-    int stage = 0;
-    stepRK4(model, iw, q, v, dt, [&](const VecX& qs, const VecX& vs, VecX& a) {
-      a = lag.forwardDynamics(model, qs, vs, tau, t0 + kStage[stage++] * dt);
-    });
+    stepWithTrajectories(model, lag, iw, q, v, tau, t0, dt);
     forwardKinematics(model, d, q);
     worst = std::max(worst, (bodyPointWorld(d, hand, p_body) - target(t0 + dt).position).norm());
   }
   EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Lagrange, OrientationTrajectoryIsFollowed) {
+  // The arm's hand turns along R_d(t) = Rz(a(t)) Rx(b(t)) R0 (two non-commuting rotations,
+  // from rest at the hand's orientation R0) while gravity swings the rest of the arm:
+  // w = a' z + b' Rz(a) x, dw/dt = a'' z + b'' Rz(a) x + a' b' z x Rz(a) x (world frame).
+  // Reduced RK4 at 1 ms for 1 s, the rows evaluated at each stage time.
+  const Model model = makeArm();
+  const int fa = model.bodyIndex("fore"), hand = model.bodyIndex("hand");
+  VecX q = model.neutral();
+  q[model.idx_q[fa]] = 0.8;
+  VecX v = VecX::Zero(model.nv);
+  Data d(model);
+  forwardKinematics(model, d, q);
+  const Mat3 R0 = bodyRotationWorld(d, hand);
+  const double w = 2.0 * 3.14159265358979, A = 0.6, B = 0.4;
+  auto target = [=](double t) {
+    const double a = A * (1 - std::cos(w * t)), ad = A * w * std::sin(w * t), add = A * w * w * std::cos(w * t);
+    const double b = B * std::sin(w * t) * std::sin(w * t), bd = B * w * std::sin(2 * w * t),
+                 bdd = 2 * B * w * w * std::cos(2 * w * t);
+    const Mat3 Rz = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 x = Rz * Vec3::UnitX();
+    OrientationTarget o;
+    o.rotation = Rz * Eigen::AngleAxisd(b, Vec3::UnitX()).toRotationMatrix() * R0;
+    o.angular_velocity = ad * Vec3::UnitZ() + bd * x;
+    o.angular_acceleration = add * Vec3::UnitZ() + bdd * x + ad * bd * Vec3::UnitZ().cross(x);
+    return o;
+  };
+  LagrangeDynamics lag(model);
+  lag.addOrientationTrajectory(hand, target);
+  IntegratorWorkspace iw(model);
+  const VecX tau = VecX::Zero(model.nv);
+  const double dt = 1e-3;
+  double worst = 0.0, turned = 0.0;
+  const Vec3 p0 = bodyPointWorld(d, hand, Vec3::Zero());
+  double swung = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const double t0 = k * dt;
+    stepWithTrajectories(model, lag, iw, q, v, tau, t0, dt);
+    forwardKinematics(model, d, q);
+    const Mat3 R = bodyRotationWorld(d, hand);
+    worst = std::max(worst, so3Log(R * target(t0 + dt).rotation.transpose()).norm());
+    turned = std::max(turned, so3Log(R * R0.transpose()).norm());
+    swung = std::max(swung, (bodyPointWorld(d, hand, Vec3::Zero()) - p0).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(turned, 0.5);  // a real turn (the target reaches ~1.2 rad)
+  EXPECT_GT(swung, 0.05);  // and the free DOFs moved under gravity meanwhile [m]
+}
+
+TEST(Lagrange, WorldPinHoldsItsPointWhileTheBodySwings) {
+  // A floating trunk with an arm on a revolute shoulder hangs from the arm's tip, pinned to
+  // the world, and swings down under gravity from rest (RK4 at 1 ms for 1 s, default
+  // Baumgarte terms; only revolute and free joints, so no gimbal lock on the way): the point
+  // stays put, and Newton holds for the whole body with the pin force as the only external
+  // force besides gravity: dp/dt = M g - (the pin's multipliers, constraintForces() being
+  // the force on B = the world).
+  Model model;
+  const int trunk = model.addBody(-1, Joint::free(), Transform::identity(),
+                                  Inertia::fromMassComInertia(10.0, Vec3(0, 0, -0.3), Vec3(0.5, 0.4, 0.1).asDiagonal()),
+                                  "trunk", "root");
+  const int arm = model.addBody(trunk, Joint::revolute(Vec3::UnitY()), Transform::translation(Vec3(0, 0.2, 0)),
+                                 Inertia::fromMassComInertia(2.0, Vec3(0, 0, 0.15), Vec3(0.02, 0.02, 0.004).asDiagonal()),
+                                 "arm", "shoulder");
+  const Vec3 p_body(0, 0, 0.3);  // the arm's tip
+  VecX q = model.neutral(), v = VecX::Zero(model.nv);
+  q[model.idx_q[arm]] = 0.7;  // the arm raised forward: the centre of mass is off the pin's vertical
+  Data d(model);
+  forwardKinematics(model, d, q);
+  const Vec3 pin = bodyPointWorld(d, arm, p_body);
+  computeCenterOfMass(model, d, q, v);
+  const Vec3 c0 = d.com;
+  LagrangeDynamics lag(model);
+  lag.addWorldPin(arm, p_body, pin);
+  IntegratorWorkspace iw(model);
+  const VecX tau = VecX::Zero(model.nv);
+  const double M = model.totalMass(), dt = 1e-3, h = 1e-6;
+  double worst = 0.0, newton = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    stepWithTrajectories(model, lag, iw, q, v, tau, k * dt, dt);
+    forwardKinematics(model, d, q);
+    worst = std::max(worst, (bodyPointWorld(d, arm, p_body) - pin).norm());
+    if (k % 100 == 0) {
+      // Linear momentum rate by a central difference along (v, a): p(t +- h).
+      const VecX a = lag.forwardDynamics(model, q, v, tau);
+      const Vec3 force = -lag.constraintForces();
+      VecX qp(model.nq), qm(model.nq);
+      model.integrate(q, v, h, qp);
+      model.integrate(q, v, -h, qm);
+      computeMomentum(model, d, qp, v + h * a);
+      const Vec3 pp = linear(d.h0);
+      computeMomentum(model, d, qm, v - h * a);
+      const Vec3 pdot = (pp - linear(d.h0)) / (2 * h);
+      newton = std::max(newton, (pdot - M * model.gravity - force).norm() / (M * model.gravity.norm()));
+    }
+  }
+  computeCenterOfMass(model, d, q, v);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(newton, 1e-6);  // central difference error O(h^2) and O(eps / h) ~ 1e-10 of body weight
+  EXPECT_GT((d.com - c0).norm(), 0.05);  // it swung [m]
 }
