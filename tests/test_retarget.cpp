@@ -229,6 +229,80 @@ TEST(Retarget, RealClipsGivePlausibleWalking) {
   }
 }
 
+namespace {
+
+/// How far the human's `ours` segment origins (feet: ankles, hands: wrists) follow the
+/// heights of the BVH joints `bvh` above the mid-hip point, rms over the frames [m]: the
+/// vertical is the same for both (BVH y up, ours z up), whatever the map and W make of
+/// left and right, so this compares the map with the file's own joint names.
+double heightMismatch(const Model& m, const BvhMotion& b, const RetargetResult& r, const char* hipL, const char* hipR,
+                      const std::vector<std::pair<const char*, const char*>>& ours_bvh) {
+  Data d(m);
+  std::vector<Mat3> R;
+  std::vector<Vec3> p;
+  const double s = r.scale * bvhUnitScale(r.unit);
+  const int jl = b.jointIndex(hipL), jr = b.jointIndex(hipR);
+  const int tl = m.bodyIndex("l_thigh"), tr = m.bodyIndex("r_thigh");
+  double sum = 0.0;
+  int n = 0;
+  for (int f = 0; f < b.numFrames(); f += 5) {
+    b.worldPoses(f, R, p);
+    forwardKinematics(m, d, r.q.row(f).transpose());
+    const double hip_bvh = 0.5 * (p[jl].y() + p[jr].y()) * s;
+    const double hip_ours = 0.5 * (bodyPointWorld(d, tl, Vec3::Zero()).z() + bodyPointWorld(d, tr, Vec3::Zero()).z());
+    for (const auto& [ours, bvh] : ours_bvh) {
+      const int i = m.bodyIndex(ours), j = b.jointIndex(bvh);
+      const double e = (bodyPointWorld(d, i, Vec3::Zero()).z() - hip_ours) - (p[j].y() * s - hip_bvh);
+      sum += e * e;
+      ++n;
+    }
+  }
+  return std::sqrt(sum / n);
+}
+
+}  // namespace
+
+// The clip's Left*/Right* joints drive the human's left/right segments: the human's left
+// ankle and wrist follow the heights of the file's left foot and hand (and the right the
+// right), far better than the opposite side's -- which a mirrored name map (and so a
+// mirrored W, the human turned about) would follow instead. The mirrored map itself is
+// the negative control: run through the same check, it must fail.
+TEST(Retarget, RealClipsKeepTheirSides) {
+  const Model m = buildHuman(HumanParams{});
+  struct Clip {
+    const char* file;
+    const char *hipL, *hipR, *footL, *footR, *handL, *handR;  // the file's own joint names
+  } clips[] = {
+      {"data/mocap/cmu_02_01_walk.bvh", "LeftUpLeg", "RightUpLeg", "LeftFoot", "RightFoot", "LeftHand", "RightHand"},
+      {"data/mocap/pirouette.bvh", "lThigh", "rThigh", "lFoot", "rFoot", "lHand", "rHand"},
+      {"data/mocap/sfu_0005_Walking001.bvh", "LeftUpLeg", "RightUpLeg", "LeftFoot", "RightFoot", "LeftHand",
+       "RightHand"}};
+  for (const Clip& c : clips) {
+    const BvhMotion b = readBvh(test::sourcePath(c.file));
+    const RetargetResult r = retargetBvh(b, m);
+    const std::vector<std::pair<const char*, const char*>> same = {
+        {"l_foot", c.footL}, {"r_foot", c.footR}, {"l_hand", c.handL}, {"r_hand", c.handR}};
+    const std::vector<std::pair<const char*, const char*>> crossed = {
+        {"l_foot", c.footR}, {"r_foot", c.footL}, {"l_hand", c.handR}, {"r_hand", c.handL}};
+    const double e_same = heightMismatch(m, b, r, c.hipL, c.hipR, same);
+    const double e_cross = heightMismatch(m, b, r, c.hipL, c.hipR, crossed);
+    // The mirrored map: every left segment driven by the right joint and vice versa.
+    BvhSegmentMap mirrored = r.map;
+    for (auto [a, z] : {std::pair{Segment::RUpperArm, Segment::LUpperArm}, {Segment::RForearm, Segment::LForearm},
+                        {Segment::RHand, Segment::LHand}, {Segment::RThigh, Segment::LThigh},
+                        {Segment::RShank, Segment::LShank}, {Segment::RFoot, Segment::LFoot}})
+      std::swap(mirrored[static_cast<int>(a)], mirrored[static_cast<int>(z)]);
+    RetargetOptions opt;
+    opt.map = &mirrored;
+    const RetargetResult rm = retargetBvh(b, m, opt);
+    const double e_mirror = heightMismatch(m, b, rm, c.hipL, c.hipR, same);
+    std::cout << c.file << ": height mismatch same side " << e_same << " m, crossed " << e_cross
+              << " m, mirrored map " << e_mirror << " m\n";
+    EXPECT_LT(e_same, 0.5 * e_cross) << c.file;
+    EXPECT_LT(e_same, 0.5 * e_mirror) << c.file << ": the mirrored map must fail this check";
+  }
+}
+
 TEST(Retarget, MissingSegmentNamesTheCandidates) {
   std::istringstream in(
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n}\nMOTION\nFrames: 1\n"
