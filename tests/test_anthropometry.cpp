@@ -207,10 +207,12 @@ TEST(Anthropometry, DeLevaReferenceSubjectsReproduceTable4) {
 }
 
 // Zatsiorsky & Seluyanov regressions at the sample mean (73.0 kg, 174.1 cm) reproduce the
-// mean male table: masses within 0.9 %, all 30 principal moments within 1.1 % (the bound
-// the data notes report, to its two significant figures: the worst case, arm I_ml, is at
-// 1.1003 %, so the moment bound is 1.105 %; a wrong coefficient or unit would miss it by
-// far more).
+// mean male table: masses within 0.9 %, all 30 principal moments within 1.105 %. The
+// sources give no sharp bound: the header of data/anthropometry/zatsiorsky_regression_male.csv
+// says only that the moment rows reproduce the mean values "within ~1-2 %". 1.105 % is
+// this code's measured worst case (arm I_ml at 1.1003 %, docs/human-model.md sec. 6)
+// rounded up, i.e. a regression bound pinning today's agreement, inside the ~1-2 % of the
+// data notes; a wrong coefficient or unit would miss it by far more.
 TEST(Anthropometry, ZatsiorskyRegressionsReproduceMeanMaleTable) {
   const auto zs = zatsiorskyRegressionMale(73.0, 174.1);
   ASSERT_EQ(static_cast<int>(zs.size()), tables::kZatsiorskyMeanMaleRows);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -298,6 +299,18 @@ TEST(Cli, SigintStopsSimulationAndKeepsCompleteRows) {
           "--integrator", "euler", "--csv", csv.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
+  // Whatever path leaves this test (a failed ASSERT included), the 1e5-second child must
+  // not outlive it: killed (SIGKILL) and reaped unless it was reaped already.
+  struct Reaper {
+    pid_t pid;
+    bool reaped = false;
+    ~Reaper() {
+      if (reaped) return;
+      kill(pid, SIGKILL);
+      int st = 0;
+      waitpid(pid, &st, 0);
+    }
+  } reaper{pid};
   // Wait until rows reach the file (the writer's buffer fills after a few dozen rows).
   bool started = false;
   for (int k = 0; k < 200 && !started; ++k) {
@@ -306,8 +319,16 @@ TEST(Cli, SigintStopsSimulationAndKeepsCompleteRows) {
   }
   ASSERT_TRUE(started) << "no CSV rows after 10 s";
   kill(pid, SIGINT);
+  // Wait for it to stop, at most 10 s (a child that ignored SIGINT must fail the test, not
+  // hang it).
   int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  pid_t w = 0;
+  for (int k = 0; k < 200 && w == 0; ++k) {
+    w = waitpid(pid, &status, WNOHANG);
+    if (w == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(w, pid) << "the simulation did not stop within 10 s of SIGINT";
+  reaper.reaped = true;
   ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string err = readText(tmp("sigint_err.txt"));
@@ -591,6 +612,37 @@ TEST(CliMocap, WalkClipGivesTorquesCsv) {
   EXPECT_NE(header.find("r_knee_flexion"), std::string::npos) << header;
   EXPECT_GT(countLines(text), 300);  // 344 frames, minus trimmed end frames
   EXPECT_NE(r.err.find("unit"), std::string::npos) << r.err;  // the summary says which unit was used
+  // The root residual's vertical force over the interior frames: on a walk the body's
+  // vertical momentum starts and ends about the same, so its mean is body weight
+  // (70 kg x 9.81 m/s^2) up to the change of vertical CoM velocity over the clip.
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  auto column = [&](const std::string& name) {
+    std::istringstream h(line);
+    std::string cell;
+    for (int c = 0; std::getline(h, cell, ','); ++c)
+      if (cell == name) return c;
+    return -1;
+  };
+  const int c_fz = column("root_Fz_N"), c_in = column("interior");
+  ASSERT_GE(c_fz, 0) << header;
+  ASSERT_GE(c_in, 0) << header;
+  double sum = 0.0;
+  int n = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_GT(static_cast<int>(cells.size()), std::max(c_fz, c_in));
+    if (std::stod(cells[c_in]) != 1.0) continue;
+    sum += std::stod(cells[c_fz]);
+    ++n;
+  }
+  ASSERT_GT(n, 250);
+  const double W = 70.0 * 9.81, mean = sum / n;
+  std::printf("mocap walk: mean root Fz over %d interior frames = %.4f body weight\n", n, mean / W);
+  EXPECT_NEAR(mean / W, 1.0, 0.05);
 }
 
 TEST(CliMocap, BadInputs) {
