@@ -1,4 +1,4 @@
-// Range-of-motion limit active set: engage with the slack, release pulling limits (limits.hpp).
+// Range-of-motion limit active set: engage with the slack, pivot (release pulling limits, hold leaving ones) (limits.hpp).
 #include <gtest/gtest.h>
 
 #include "core/control/limits.hpp"
@@ -56,7 +56,7 @@ TEST(Limits, EngageBeyondTheBoundWithTheSlack) {
   EXPECT_EQ(t2.prescribedCount(), 0);
 }
 
-TEST(Limits, ReleaseOnlyThePullingOnes) {
+TEST(Limits, PivotFlipsOneViolatorAtATimeInDofOrder) {
   const Model m = limitedHumanoid();
   LimitActiveSet limits(m);
   VecX q = m.neutral();
@@ -66,19 +66,35 @@ TEST(Limits, ReleaseOnlyThePullingOnes) {
   q[m.qIndexOfDof(10)] = -0.6; // lower
   DofTargets t(m.nv);
   t.tau[8] = 2.0;  // applied torque under the limit
-  ASSERT_EQ(limits.engage(m, q, VecX::Zero(m.nv), 0.002, t), 4);
-  VecX solved = VecX::Zero(m.nv);
-  solved[7] = -3.0;  // upper bound pushing down: kept
-  solved[8] = 2.5;   // constraint force 2.5 - 2.0 > 0 at the upper bound pulls: released
-  solved[9] = 1.0;   // lower bound pushing up: kept
-  solved[10] = -1.0; // lower bound pulling: released
-  EXPECT_TRUE(limits.release(solved, t));
+  const double Tl = 0.002;
+  ASSERT_EQ(limits.engage(m, q, VecX::Zero(m.nv), Tl, t), 4);
+  const double law_up = -(0.6 - 0.5) / (Tl * Tl), law_lo = (0.6 - 0.5) / (Tl * Tl);
+  VecX tau = VecX::Zero(m.nv), qdd = VecX::Zero(m.nv);
+  qdd[7] = qdd[8] = law_up;  // held: their law
+  qdd[9] = qdd[10] = law_lo;
+  tau[7] = -3.0;  // upper bound pushing down: kept
+  tau[8] = 2.5;   // constraint force 2.5 - 2.0 > 0 at the upper bound pulls: released first
+  tau[9] = 1.0;   // lower bound pushing up: kept
+  tau[10] = -1.0; // lower bound pulling: released, but only by the next pivot
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
   EXPECT_TRUE(t.prescribed[7]);
   EXPECT_FALSE(t.prescribed[8]);
-  EXPECT_TRUE(t.prescribed[9]);
-  EXPECT_FALSE(t.prescribed[10]);
+  EXPECT_TRUE(t.prescribed[10]);  // one flip per pivot (least index)
   EXPECT_EQ(limits.side(8), 0);
+  // Re-solved: 8 now moves inward (slower than its law: consistent), 10 still pulls.
+  qdd[8] = law_up - 1.0;
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
+  EXPECT_FALSE(t.prescribed[10]);
   EXPECT_EQ(limits.side(10), 0);
-  solved[8] = 0.0;
-  EXPECT_FALSE(limits.release(solved, t));  // nothing else pulls
+  EXPECT_TRUE(t.prescribed[7]);
+  EXPECT_TRUE(t.prescribed[9]);
+  // Re-solved: 10 moves inward too; nothing violates complementarity.
+  qdd[10] = law_lo + 1.0;
+  EXPECT_FALSE(limits.pivot(qdd, tau, t));
+  // A released DOF accelerating outward faster than its law is held again, at its law.
+  qdd[8] = law_up + 1.0;
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
+  EXPECT_TRUE(t.prescribed[8]);
+  EXPECT_EQ(limits.side(8), 1);
+  EXPECT_DOUBLE_EQ(t.qdd[8], law_up);
 }

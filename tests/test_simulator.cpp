@@ -9,6 +9,7 @@
 #include "core/human/human.hpp"
 
 #include "core/algorithms/momentum.hpp"
+#include "core/control/limits.hpp"
 #include "core/multibody/sample_models.hpp"
 #include "core/sim/simulator.hpp"
 #include "tests/util.hpp"
@@ -304,6 +305,42 @@ TEST(SimulatorControl, ReducedModelEqualsPrescribedZeroAcceleration) {
   EXPECT_LT(relDiff(a->jointTorques(), b->jointTorques()), 1e-8);
 }
 
+// docs/control.md: an external force on a body that a lock merges into its parent moves to
+// the host body. A force at a point of the forearm with the elbow locked (the forearm is
+// welded into the upper arm): the reduced model must move as the full model with the
+// elbow held by a prescribed zero acceleration, where the force acts on the forearm itself.
+TEST(SimulatorControl, ExternalForceOnAWeldedBodyActsThroughItsHost) {
+  auto a = humanoidSim(49), b = humanoidSim(49), c = humanoidSim(49);
+  const Model& m = a->model();
+  const int forearm = m.bodyIndex("r_forearm"), elbow = m.idx_v[forearm];
+  ASSERT_EQ(m.joints[forearm].nv, 1);
+  a->setControl(elbow, ControlMode::Locked);
+  b->setState(a->q(), a->v());  // the lock impulse changed the velocities: start from them
+  c->setState(a->q(), a->v());
+  b->setControl(elbow, ControlMode::Acceleration, 0.0);
+  c->setControl(elbow, ControlMode::Locked);
+  EXPECT_EQ(a->activeBodies(), m.nbodies() - 1);  // the forearm is merged away
+  const Vec3 p(0.02, -0.03, -0.2), F(30.0, -20.0, 40.0);  // forearm coordinates; world [N]
+  const Vec3 p0 = linear(a->momentumWorld());
+  for (Simulator* s : {a.get(), b.get()}) s->setExternalForce(forearm, p, F);
+  for (Simulator* s : {a.get(), b.get(), c.get()}) {
+    s->setLimitsEnabled(false);
+    s->setGravity(Vec3::Zero());  // the external force is then the body's only one
+    s->step(200);
+  }
+  // Same physics, two recursions (welded vs prescribed): agreement to rounding.
+  EXPECT_LT(relDiff(a->q(), b->q()), 1e-9);
+  EXPECT_LT(relDiff(a->v(), b->v()), 1e-9);
+  // The force acted, in full: Newton for the whole body, dp/dt = F (gravity off) ...
+  const double T = a->time();
+  const Vec3 dp = linear(a->momentumWorld()) - p0 - F * T;
+  // (RK4 truncation: the momentum is a nonlinear function of (q, v); measured 1.6e-7 N s
+  // against F T = 2.2 N s; a dropped or halved force is off by >= 1 N s.)
+  EXPECT_LT(dp.norm(), 1e-8 * (p0.norm() + F.norm() * T));
+  // ... and it changes the motion (without it the run differs by far more than rounding).
+  EXPECT_GT(relDiff(a->q(), c->q()), 1e-3);
+}
+
 TEST(SimulatorControl, LockThenUnlockIsContinuousAndConservesMomentum) {
   auto sim = humanoidSim(43);
   sim->setGravity(Vec3::Zero());
@@ -403,22 +440,101 @@ TEST(SimulatorControl, LimitsAreNeverExceededBeyondTheDocumentedTolerance) {
     sim.setState(m.neutral(), v);
     sim.setIntegrator(it);
     for (int d = 6; d < m.nv; d += 4) sim.setControl(d, ControlMode::Torque, 20.0);
-    double worst = 0.0, vmax = 0.0;
-    int engaged = 0;
+    const double dt = sim.timeStep();
+    // Per DOF and per excursion beyond a bound (docs/control.md): overshoot <= 2 dt |v| +
+    // dt^2 |a| with v the DOF's own speed at its stop -- its speed at the last step inside
+    // the range, or during the excursion if larger -- and a its acceleration at the last
+    // step inside (before the limit engages it moves freely for up to one step), plus the
+    // creep slack 1e-9 + 2 dt 1e-6.
+    std::vector<double> v_stop(m.nv, 0.0), a_stop(m.nv, 0.0), peak(m.nv, 0.0), v_prev(m.nv, 0.0);
+    std::vector<char> outside(m.nv, 0);
+    int engaged = 0, excursions = 0, violations = 0;
+    double worst_ratio = 0.0;  // overshoot / bound (without the slack) over all excursions
+    auto close = [&](int d) {
+      ++excursions;
+      const double bound = 2.0 * dt * v_stop[d] + dt * dt * a_stop[d] + kLimitSlackQ + 2.0 * dt * kLimitSlackV;
+      if (peak[d] > bound) {
+        ++violations;
+        ADD_FAILURE() << integratorName(it) << " " << m.dof_names[d] << ": overshoot " << peak[d] << " > " << bound
+                      << " (speed at the stop " << v_stop[d] << ", acceleration " << a_stop[d] << ")";
+      }
+      if (v_stop[d] > 0.1) worst_ratio = std::max(worst_ratio, peak[d] / (2.0 * dt * v_stop[d] + dt * dt * a_stop[d]));
+      outside[d] = 0;
+    };
     for (int k = 0; k < 2000; ++k) {
       sim.step(1);
       for (int d = 6; d < m.nv; ++d) {
-        const double x = sim.q()[m.qIndexOfDof(d)];
-        worst = std::max(worst, std::max(x - m.upper[d], m.lower[d] - x));
-        vmax = std::max(vmax, std::abs(sim.v()[d]));
+        const double x = sim.q()[m.qIndexOfDof(d)], vd = std::abs(sim.v()[d]);
+        const double over = std::max(x - m.upper[d], m.lower[d] - x);
+        if (over > 0.0) {
+          if (!outside[d]) {
+            outside[d] = 1;
+            v_stop[d] = v_prev[d];
+            a_stop[d] = std::abs(sim.acceleration()[d]);  // at the start of this (crossing) step
+            peak[d] = 0.0;
+          }
+          v_stop[d] = std::max(v_stop[d], vd);
+          peak[d] = std::max(peak[d], over);
+        } else if (outside[d]) {
+          close(d);
+        }
+        v_prev[d] = vd;
       }
       engaged += sim.prescribedDofs() > 0;
     }
-    // Documented tolerance (docs/control.md): overshoot <= 2 dt |v| at the stop.
-    EXPECT_GT(vmax, 0.0);
-    EXPECT_LE(worst, 2.0 * sim.timeStep() * vmax) << integratorName(it) << " vmax " << vmax;
-    // The stops are really hit: limits were active (prescribed) in many steps.
+    for (int d = 6; d < m.nv; ++d)
+      if (outside[d]) close(d);
+    EXPECT_EQ(violations, 0) << integratorName(it);
+    std::printf("%s: %d excursions, worst overshoot / (2 dt v_stop + dt^2 a_stop) = %.3f\n", integratorName(it), excursions,
+                worst_ratio);
+    // The stops are really hit: many excursions, limits active (prescribed) in many steps.
+    EXPECT_GT(excursions, 20) << integratorName(it);
     EXPECT_GT(engaged, 100) << integratorName(it);
+  }
+}
+
+// A limit only pushes (docs/control.md): a DOF held at its stop by a torque into it leaves
+// the stop as soon as the torque pulls it away, and from then on moves exactly as without
+// the limit. A limit that stuck once touched would keep the DOF at its bound. RK4 only:
+// under semi-implicit Euler a DOF pushed into its stop does not come to rest there but
+// re-crosses it by ~dt^2 tau / I each time the law has brought it back (a limit cycle of
+// ~1e-4 rad here), so "held at rest" has no sharp value to check.
+TEST(SimulatorControl, ALimitReleasesWhenATorquePullsTheDofOffItsStop) {
+  for (IntegratorType it : {IntegratorType::RK4}) {
+    Model model = makeHumanoidTree();
+    const int elbow = model.idx_v[5];
+    model.setLimits(elbow, -1.0, 0.3);
+    Simulator sim(model);
+    sim.setIntegrator(it);
+    sim.setGravity(Vec3::Zero());
+    const int qe = model.qIndexOfDof(elbow);
+    sim.setControl(elbow, ControlMode::Torque, 2.0);  // into the upper stop
+    sim.step(300);
+    // Held at the stop: within the documented tolerance of the bound, nearly at rest.
+    EXPECT_NEAR(sim.q()[qe], 0.3, 1e-6) << integratorName(it);
+    EXPECT_LT(std::abs(sim.v()[elbow]), 1e-3) << integratorName(it);
+    EXPECT_GE(sim.prescribedDofs(), 1) << integratorName(it);
+    EXPECT_LT(sim.jointTorques()[elbow], 2.0) << integratorName(it);  // the stop pushes back
+    // Pull it off: from here the limit must not act, so the motion equals that of the same
+    // state and torque with limits disabled (to rounding).
+    sim.setControl(elbow, ControlMode::Torque, -2.0);
+    Simulator free(model);
+    free.setIntegrator(it);
+    free.setGravity(Vec3::Zero());
+    free.setState(sim.q(), sim.v());
+    free.setLimitsEnabled(false);
+    free.setControl(elbow, ControlMode::Torque, -2.0);
+    int still_engaged = 0;
+    for (int k = 0; k < 100; ++k) {
+      sim.step(1);
+      free.step(1);
+      still_engaged += sim.prescribedDofs() > 0;
+    }
+    EXPECT_EQ(still_engaged, 0) << integratorName(it);
+    EXPECT_LT(sim.q()[qe], 0.3 - 0.05) << integratorName(it);  // it left the stop ...
+    EXPECT_LT(sim.v()[elbow], -0.1) << integratorName(it);
+    EXPECT_LT(relDiff(sim.q(), free.q()), 1e-9) << integratorName(it);  // ... as if there were none
+    EXPECT_LT(relDiff(sim.v(), free.v()), 1e-9) << integratorName(it);
   }
 }
 

@@ -1,44 +1,60 @@
 #include "core/control/limits.hpp"
 
+#include <cmath>
+
 namespace anthrodyn {
 
-LimitActiveSet::LimitActiveSet(const Model& model) : coordinate_(model.nv, -1), side_(model.nv, 0) {
+LimitActiveSet::LimitActiveSet(const Model& model)
+    : coordinate_(model.nv, -1), candidate_(model.nv, 0), held_(model.nv, 0), law_(VecX::Zero(model.nv)) {
   for (int k = 0; k < model.nv; ++k) coordinate_[k] = model.qIndexOfDof(k);
 }
 
 int LimitActiveSet::engage(const Model& model, const VecX& q, const VecX& v, double Tl, DofTargets& targets) {
   int n = 0;
   for (int k = 0; k < model.nv; ++k) {
-    side_[k] = 0;
+    candidate_[k] = 0;
+    held_[k] = 0;
     if (targets.prescribed[k] || coordinate_[k] < 0) continue;
     const double x = q[coordinate_[k]];
+    double bound;
     if (x > model.upper[k] && (x - model.upper[k] > kLimitSlackQ || v[k] > kLimitSlackV)) {
-      side_[k] = 1;
-      targets.prescribed[k] = 1;
-      targets.qdd[k] = -(2.0 / Tl) * v[k] - (x - model.upper[k]) / (Tl * Tl);
-      ++n;
+      candidate_[k] = 1;
+      bound = model.upper[k];
     } else if (x < model.lower[k] && (model.lower[k] - x > kLimitSlackQ || v[k] < -kLimitSlackV)) {
-      side_[k] = -1;
-      targets.prescribed[k] = 1;
-      targets.qdd[k] = -(2.0 / Tl) * v[k] - (x - model.lower[k]) / (Tl * Tl);
-      ++n;
+      candidate_[k] = -1;
+      bound = model.lower[k];
+    } else {
+      continue;
     }
+    held_[k] = 1;
+    law_[k] = -(2.0 / Tl) * v[k] - (x - bound) / (Tl * Tl);
+    targets.prescribed[k] = 1;
+    targets.qdd[k] = law_[k];
+    ++n;
   }
   return n;
 }
 
-bool LimitActiveSet::release(const VecX& tau_solved, DofTargets& targets) {
-  bool released = false;
-  for (std::size_t k = 0; k < side_.size(); ++k) {
-    if (!side_[k]) continue;
-    const double lambda = tau_solved[k] - targets.tau[k];
-    if ((side_[k] > 0 && lambda > 0.0) || (side_[k] < 0 && lambda < 0.0)) {
-      targets.prescribed[k] = 0;
-      side_[k] = 0;
-      released = true;
+bool LimitActiveSet::pivot(const VecX& qdd_solved, const VecX& tau_solved, DofTargets& targets) {
+  for (std::size_t k = 0; k < candidate_.size(); ++k) {
+    const int s = candidate_[k];
+    if (!s) continue;
+    if (held_[k]) {
+      // A limit can only push: its constraint force must point inward (s lambda <= 0).
+      if (s * (tau_solved[k] - targets.tau[k]) > 0.0) {
+        held_[k] = 0;
+        targets.prescribed[k] = 0;
+        return true;
+      }
+    } else if (s * (qdd_solved[k] - law_[k]) > 1e-9 * (1.0 + std::abs(law_[k]))) {
+      // Released, but now leaving faster than the law allows: it must be held after all.
+      held_[k] = 1;
+      targets.prescribed[k] = 1;
+      targets.qdd[k] = law_[k];
+      return true;
     }
   }
-  return released;
+  return false;
 }
 
 }  // namespace anthrodyn

@@ -16,7 +16,18 @@ namespace anthrodyn {
 constexpr double kLimitSlackQ = 1e-9;  ///< [rad or m]
 constexpr double kLimitSlackV = 1e-6;  ///< [rad/s or m/s]
 
-/// The limits of a model (Model::lower/upper) that are active in one evaluation.
+/// The limits of a model (Model::lower/upper) that are active in one evaluation: the
+/// candidates (DOFs beyond a bound, found by engage) and which of them are held.
+///
+/// Which candidates hold is a linear complementarity problem (LCP): a held limit can only
+/// push (its constraint force points inward), a released one must not leave faster than
+/// its law (its acceleration, outward, at most the law's). engage() holds every candidate;
+/// each pivot() after a solve flips one violator; the solve is repeated until pivot() finds
+/// none. The flip is by Murty's least-index rule, which terminates for a positive-definite
+/// LCP matrix (here K = (M^-1) restricted to the candidates: distinct DOFs of a tree).
+/// Releasing all pulling limits at once instead (one pass) is not enough when candidates
+/// are coupled: releasing one changes what the others need, and a released DOF could then
+/// accelerate outward beyond its bound unchecked (SimulatorControl.LimitsAreNeverExceeded...).
 class LimitActiveSet {
  public:
   explicit LimitActiveSet(const Model& model);
@@ -24,20 +35,25 @@ class LimitActiveSet {
   /// For every force-controlled DOF (not prescribed in `targets`) with a coordinate beyond a
   /// bound (with the slack above): prescribe the critically damped acceleration towards the
   /// bound, qdd = -2/Tl v - (q - bound)/Tl^2 (Tl [s]: the limit time constant). Forgets the
-  /// previous active set first. Returns the number engaged. No allocation.
+  /// previous active set first. Returns the number engaged (the candidates). No allocation.
   int engage(const Model& model, const VecX& q, const VecX& v, double Tl, DofTargets& targets);
 
-  /// A limit can only push: releases (un-prescribes in `targets`) the active limits whose
-  /// constraint force tau_solved - targets.tau pulls (positive at an upper bound, negative at
-  /// a lower). Returns true if any was released (the evaluation must be solved again).
-  bool release(const VecX& tau_solved, DofTargets& targets);
+  /// One least-index pivot after a solve with accelerations qdd_solved and generalized
+  /// forces tau_solved: the first candidate (in DOF order) that violates complementarity is
+  /// flipped -- a held limit whose constraint force tau_solved - targets.tau pulls (positive
+  /// at an upper bound, negative at a lower) is released; a released one whose acceleration
+  /// leaves faster than its law (beyond a rounding tolerance) is held again. Returns true if
+  /// one was flipped (the evaluation must be solved again). No allocation.
+  bool pivot(const VecX& qdd_solved, const VecX& tau_solved, DofTargets& targets);
 
-  /// +1 upper bound active, -1 lower, 0 none.
-  int side(int dof) const { return side_[dof]; }
+  /// +1 upper bound active (held), -1 lower, 0 none.
+  int side(int dof) const { return held_[dof] ? candidate_[dof] : 0; }
 
  private:
-  std::vector<int> coordinate_;     ///< nv: q index of the DOF's coordinate, -1 if none
-  std::vector<signed char> side_;   ///< nv
+  std::vector<int> coordinate_;       ///< nv: q index of the DOF's coordinate, -1 if none
+  std::vector<signed char> candidate_;  ///< nv: +1 beyond the upper bound, -1 the lower, 0 none
+  std::vector<char> held_;            ///< nv: the candidate's limit is held (prescribed)
+  VecX law_;                          ///< nv: the law's acceleration of each candidate
 };
 
 }  // namespace anthrodyn

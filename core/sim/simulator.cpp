@@ -7,7 +7,7 @@
 //       gatherState -> integrator (evaluate per stage) -> finite check -> scatterState
 //   one dynamics evaluation (evaluate):
 //       controlAccelerations -> limits.engage -> external forces on the reduced bodies ->
-//       prescribed dynamics -> limits.release (+ re-solve) -> finite check -> record
+//       prescribed dynamics -> limits.pivot (+ re-solve, until consistent) -> finite check -> record
 #include "core/sim/simulator.hpp"
 
 #include <algorithm>
@@ -156,12 +156,14 @@ struct Simulator::Impl {
     ReducedStage& s = *red;
     const int bad = controlAccelerations(controls, s.r, qs, vs, ts, trackingT(), s.targets);
     if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
-    if (limits_on) s.limits.engage(s.r.model, qs, vs, limitT(), s.targets);
+    const int candidates = limits_on ? s.limits.engage(s.r.model, qs, vs, limitT(), s.targets) : 0;
     const ExternalForces* fe = reducedExternalForces(qs);
     int m = solve(qs, vs, ts, fe);
-    // A limit can only push: release the bounds whose constraint torque would pull and
-    // solve again (one active-set pass).
-    if (limits_on && s.limits.release(s.dynamics.tau(), s.targets)) m = solve(qs, vs, ts, fe);
+    // A limit can only push, a released one must not leave faster than its law: flip one
+    // violator and solve again until none is left (least-index pivoting, limits.hpp; the
+    // cap only guards against cycling on rounding).
+    for (int p = 0; p < 4 * candidates && s.limits.pivot(s.dynamics.qdd(), s.dynamics.tau(), s.targets); ++p)
+      m = solve(qs, vs, ts, fe);
     checkFinite(s.dynamics.qdd(), "dynamics gave a non-finite acceleration");
     checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
     a = s.dynamics.qdd();

@@ -114,8 +114,9 @@ class Simulator {
   /// first evaluation of the last step.
   int prescribedDofs() const;
   /// Forward-dynamics solves in the last step: one per integrator stage (1 for Euler, 4 for
-  /// RK4), plus one for every stage where a joint limit was released and the stage re-solved
-  /// (docs/control.md). Test-force counts as one solve (its m + 1 dynamics calls inside).
+  /// RK4), plus one re-solve for every change of a stage's limit active set (a limit
+  /// released or held again, docs/control.md). Test-force counts as one solve (its m + 1
+  /// dynamics calls inside).
   int dynamicsSolves() const;
   /// Bodies of the reduced model the step integrates (locked joints folded away).
   int activeBodies() const;
