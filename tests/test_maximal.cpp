@@ -123,27 +123,35 @@ TEST(Maximal, DriftStaysBelowMicrometreOverTenSeconds) {
   }
 }
 
-TEST(Maximal, AgreesWithReducedIntegration) {
-  // Short run without torques: the maximal integrator (first order) converges to the
-  // reduced RK4 solution.
+TEST(Maximal, ConvergesToTheReducedSolutionAtFirstOrder) {
+  // Short run without torques: the maximal integrator (semi-implicit Euler, first order)
+  // converges to the reduced RK4 solution (RK4 at 1 ms, error far below the maximal one):
+  // halving dt must halve the error (order 1). A bounded but non-converging error (a wrong
+  // term) fails the ratio, however small it is.
   const Model model = makeHumanoidTree();
   std::mt19937 rng(13);
-  VecX q = model.neutral();
-  VecX v = test::randomVector(rng, model.nv, 0.5);
+  const VecX v0 = test::randomVector(rng, model.nv, 0.5);
   const VecX tau = VecX::Zero(model.nv);
-  MaximalSimulator sim(model);
-  sim.setReducedState(q, v);
+  const double T = 0.1;
+  VecX qT = model.neutral(), vT = v0;
   Data d(model);
   IntegratorWorkspace w(model);
-  const double T = 0.2;
-  for (int k = 0; k < 2000; ++k) sim.step(T / 2000, tau);
-  for (int k = 0; k < 200; ++k)
-    stepRK4(model, w, q, v, T / 200, [&](const VecX& qs, const VecX& vs, VecX& a) { a = aba(model, d, qs, vs, tau); });
-  VecX qm, vm, dq;
-  sim.reducedState(qm, vm);
-  model.difference(q, qm, dq);
-  // Semi-implicit Euler at 0.1 ms: global error O(dt T |a|) ~ 1e-4 .. 1e-3 at these rates.
-  EXPECT_LT(dq.norm(), 5e-3);
-  EXPECT_LT((v - vm).norm(), 5e-2);
-  std::printf("maximal vs reduced after %.1f s: |dq| = %.3g, |dv| = %.3g\n", T, dq.norm(), (v - vm).norm());
+  for (int k = 0; k < 100; ++k)
+    stepRK4(model, w, qT, vT, T / 100, [&](const VecX& qs, const VecX& vs, VecX& a) { a = aba(model, d, qs, vs, tau); });
+  auto error = [&](int steps, double& ev) {
+    MaximalSimulator sim(model);
+    sim.setReducedState(model.neutral(), v0);
+    for (int k = 0; k < steps; ++k) sim.step(T / steps, tau);
+    VecX qm, vm, dq;
+    sim.reducedState(qm, vm);
+    model.difference(qT, qm, dq);
+    ev = (vT - vm).norm();
+    return dq.norm();
+  };
+  double ev1 = 0.0, ev2 = 0.0;
+  const double e1 = error(500, ev1), e2 = error(1000, ev2);
+  std::printf("maximal vs reduced after %.1f s: dt = 0.2 ms |dq| = %.3g |dv| = %.3g; 0.1 ms |dq| = %.3g |dv| = %.3g\n",
+              T, e1, ev1, e2, ev2);
+  EXPECT_NEAR(e1 / e2, 2.0, 0.2);
+  EXPECT_NEAR(ev1 / ev2, 2.0, 0.2);
 }

@@ -12,6 +12,7 @@
 #include "core/algorithms/aba.hpp"
 #include "core/algorithms/crba.hpp"
 #include "core/algorithms/integrators.hpp"
+#include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/momentum.hpp"
 #include "core/mocap/mocap_dynamics.hpp"
 #include "tests/util.hpp"
@@ -236,6 +237,29 @@ TEST(Mocap, RealClipsGiveFiniteTorquesAndBodyWeightOnAverage) {
     ASSERT_TRUE(r.root_force_world.allFinite()) << file;
     for (const auto& fr : r.joint_force)
       for (const Force& f : fr) ASSERT_TRUE(f.allFinite()) << file;
+    // The internal forces balance every segment (Newton-Euler, body coordinates, about the
+    // body origin): the force its joint transmits minus those it passes to its children is
+    // I (a - g) + v x* I v, with v, a from forward kinematics of the frame's (q, v, a) --
+    // independently of the RNEA that produced them. A force in the wrong frame, about the
+    // wrong point or from the wrong side of a joint breaks it.
+    {
+      Data d(m);
+      for (int k = r.interior_begin; k < r.interior_end; k += 25) {
+        forwardKinematics(m, d, r.q.row(k).transpose(), r.v.row(k).transpose(), r.a.row(k).transpose());
+        const auto& f = r.joint_force[k];
+        double fmax = 0.0;
+        for (const Force& fi : f) fmax = std::max(fmax, fi.norm());
+        for (int i = 0; i < m.nbodies(); ++i) {
+          Force net = f[i];
+          for (int c = 0; c < m.nbodies(); ++c)
+            if (m.parent[c] == i) net -= d.Xup[c].applyTransposeForce(f[c]);
+          Motion g = Motion::Zero();
+          g.tail<3>() = d.X0[i].rotation().transpose() * m.gravity;  // gravity in body coordinates
+          const Force ne = m.inertia[i].apply(d.a[i] - g) + crossForce(d.v[i], m.inertia[i].apply(d.v[i]));
+          EXPECT_LT((net - ne).norm(), 1e-9 * fmax) << file << " frame " << k << " " << m.body_names[i];
+        }
+      }
+    }
     // Feet on the ground (walking, dancing): the environment carries the body weight on
     // average, since the mean vertical CoM acceleration over a clip is (v_end - v_0)/T ~ 0.
     // Statistics over the interior frames (centred windows; the ends are documented noisy).

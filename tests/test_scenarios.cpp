@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/momentum.hpp"
@@ -34,6 +36,35 @@ double pelvisYaw(const Simulator& sim) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
+/// The whole body's rotational inertia about its CoM (world frame) at q: the angular
+/// momentum about the CoM of a rigid rotation with unit world angular velocity e_k (the
+/// free root's v = [R^T e_k; 0] with every joint at rest), column by column.
+Mat3 compositeInertiaAboutCom(const Model& m, const VecX& q) {
+  Data d(m);
+  forwardKinematics(m, d, q);
+  const Mat3 R = d.X0[0].rotation();  // pelvis (body 0, the free root) axes in world
+  Mat3 I;
+  for (int k = 0; k < 3; ++k) {
+    VecX v = VecX::Zero(m.nv);
+    v.head<3>() = R.transpose() * Vec3::Unit(k);
+    computeMomentum(m, d, q, v);
+    I.col(k) = d.L_com;
+  }
+  return I;
+}
+
+/// Total turn about the vertical of the pelvis over `blocks` x `per` steps at time step dt.
+double pelvisTurn(Simulator& sim, int blocks, int per) {
+  double yaw = pelvisYaw(sim), turned = 0.0;
+  for (int k = 0; k < blocks; ++k) {
+    sim.step(per);
+    const double y = pelvisYaw(sim);
+    turned += std::remainder(y - yaw, 2.0 * M_PI);
+    yaw = y;
+  }
+  return turned;
+}
+
 }  // namespace
 
 TEST(Scenarios, AstronautTurnsWithZeroAngularMomentum) {
@@ -53,31 +84,50 @@ TEST(Scenarios, AstronautTurnsWithZeroAngularMomentum) {
   // keeps it to truncation error; 1e-9 of the segments' own momenta.
   EXPECT_GT(scale_max, 1.0);  // the arms really move (segment momenta of several N m s)
   EXPECT_LT(worst, 1e-9);
-  EXPECT_GT(std::abs(turned), 30.0 * M_PI / 180.0) << "turned " << turned * 180 / M_PI << " deg";
+  // The turn the physics gives: a reference integration at half the time step agrees
+  // (RK4: the difference is truncation, O(dt^4)), and it is the documented 82 deg
+  // (docs/control.md, rounded to the degree).
+  auto fine = makeScenario("astronaut", 1, Algorithm::ABA);
+  fine->setTimeStep(0.5 * sim->timeStep());
+  const double turned_fine = pelvisTurn(*fine, 60, 200);
+  std::printf("astronaut: turned %.6f deg (dt), %.6f deg (dt/2)\n", turned * 180 / M_PI, turned_fine * 180 / M_PI);
+  EXPECT_LT(std::abs(turned - turned_fine), 1e-6);
+  EXPECT_NEAR(std::abs(turned) * 180 / M_PI, 82.0, 0.5);
 }
 
 TEST(Scenarios, SomersaultConservesAngularMomentumAndSpinsFasterTucked) {
   auto sim = makeScenario("somersault", 1, Algorithm::ABA);
   const Vec3 L0 = sim->angularMomentumCom();
   const int wy = sim->dofIndex("pelvis_wy");
-  double worst = 0.0, w_open = 0.0, w_tuck = 0.0, w_after = 0.0;
+  double worst = 0.0, w_open = 0.0, w_tuck = 0.0, w_after = 0.0, pred_open = 0.0, pred_tuck = 0.0, pred_after = 0.0;
   for (int k = 1; k <= 1300; ++k) {
     sim->step(1);
     worst = std::max(worst, (sim->angularMomentumCom() - L0).norm() / L0.norm());
-    if (k == 100) w_open = sim->v()[wy];
-    if (k == 600) w_tuck = sim->v()[wy];
-    if (k == 1200) w_after = sim->v()[wy];
+    auto predicted = [&] { return (compositeInertiaAboutCom(sim->model(), sim->q()).inverse() * L0)[1]; };
+    if (k == 100) w_open = sim->v()[wy], pred_open = predicted();
+    if (k == 600) w_tuck = sim->v()[wy], pred_tuck = predicted();
+    if (k == 1200) w_after = sim->v()[wy], pred_after = predicted();
   }
   // Gravity acts through the CoM: L about the CoM is conserved (RK4 truncation << 1e-9).
   EXPECT_LT(worst, 1e-9);
-  EXPECT_GT(w_tuck, 1.5 * w_open) << w_open << " -> " << w_tuck;
-  EXPECT_LT(w_after, 0.8 * w_tuck) << w_tuck << " -> " << w_after;
+  // With the joints at rest (open before 0.15 s and after 1.05 s, tucked 0.45-0.75 s) the
+  // body rotates rigidly: w = I_com^-1 L from the model's own inertia at that posture (the
+  // pelvis's lateral body axis stays the world y axis in this planar somersault).
+  std::printf("somersault: w open %.6f, tucked %.6f, open again %.6f rad/s\n", w_open, w_tuck, w_after);
+  for (const auto& [wy_sim, w_pred, what] : {std::tuple{w_open, pred_open, "open"},
+                                              std::tuple{w_tuck, pred_tuck, "tucked"},
+                                              std::tuple{w_after, pred_after, "open again"}})
+    EXPECT_NEAR(wy_sim, w_pred, 1e-6 * w_pred) << what;
+  // The documented numbers (docs/control.md): 4.0 -> 8.5 -> 4.0 rad/s.
+  EXPECT_NEAR(w_open, 4.0, 0.05);
+  EXPECT_NEAR(w_tuck, 8.5, 0.05);
+  EXPECT_NEAR(w_after, 4.0, 0.05);
 }
 
 TEST(Scenarios, TwistReorientsWithZeroAngularMomentum) {
   auto sim = makeScenario("twist", 1, Algorithm::ABA);
   double yaw = pelvisYaw(*sim), turned = 0.0, worst = 0.0;
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < 60; ++k) {
     sim->step(100);
     const double y = pelvisYaw(*sim);
     turned += std::remainder(y - yaw, 2.0 * M_PI);
@@ -85,7 +135,13 @@ TEST(Scenarios, TwistReorientsWithZeroAngularMomentum) {
     worst = std::max(worst, sim->momentumWorld().head<3>().norm() / segmentMomentumScale(*sim));
   }
   EXPECT_LT(worst, 1e-9);
-  EXPECT_GT(std::abs(turned), 5.0 * M_PI / 180.0) << "turned " << turned * 180 / M_PI << " deg";
+  // As for the astronaut: a reference at dt/2 agrees, and the turn is the documented -62 deg.
+  auto fine = makeScenario("twist", 1, Algorithm::ABA);
+  fine->setTimeStep(0.5 * sim->timeStep());
+  const double turned_fine = pelvisTurn(*fine, 60, 200);  // 6 s, as documented
+  std::printf("twist: turned %.6f deg (dt), %.6f deg (dt/2)\n", turned * 180 / M_PI, turned_fine * 180 / M_PI);
+  EXPECT_LT(std::abs(turned - turned_fine), 1e-6);
+  EXPECT_NEAR(turned * 180 / M_PI, -62.0, 0.5);
 }
 
 TEST(Scenarios, EveryScenarioRunsForSeveralHumansAndBothAlgorithms) {

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/algorithms/aba.hpp"
+#include "core/algorithms/crba.hpp"
 #include "core/algorithms/hybrid.hpp"
 #include "core/control/test_force.hpp"
 #include "core/multibody/sample_models.hpp"
@@ -52,7 +53,10 @@ TEST(TestForce, AchievesDesiredAccelerationsAndMatchesHybrid) {
   }
 }
 
-TEST(TestForce, CoefficientMatrixIsSymmetricPositiveDefinite) {
+TEST(TestForce, CoefficientMatrixIsTheInverseMassMatrixOnThePrescribedDofs) {
+  // K = G M^-1 G^T with G the rows of the identity selecting the prescribed DOFs, i.e. the
+  // P x P block of M^-1: compared with CRBA's M inverted densely (the solver symmetrises
+  // K's rounding, so symmetry alone would prove nothing), and positive definite.
   std::mt19937 rng(22);
   const Model model = makeHumanoidTree();
   Data data(model);
@@ -63,6 +67,16 @@ TEST(TestForce, CoefficientMatrixIsSymmetricPositiveDefinite) {
   tf.solve(fd, VecX::Zero(model.nv), VecX::Zero(model.nv), P);
   const MatX K = tf.coefficientMatrix();
   ASSERT_EQ(K.rows(), 10);
+  const MatX Minv = crba(model, data, q).llt().solve(MatX::Identity(model.nv, model.nv));
+  std::vector<int> idx;
+  for (int k = 0; k < model.nv; ++k)
+    if (P[k]) idx.push_back(k);
+  MatX Kref(10, 10);
+  for (int r = 0; r < 10; ++r)
+    for (int j = 0; j < 10; ++j) Kref(r, j) = Minv(idx[r], idx[j]);
+  // Two routes to M^-1 (ABA differences with a scaled test force vs a dense Cholesky of
+  // CRBA's M, cond(M) ~ 1e6-1e7): agreement to 1e-8 relative.
+  EXPECT_LT(relDiff(K, Kref), 1e-8);
   Eigen::SelfAdjointEigenSolver<MatX> es(K);
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
 }
