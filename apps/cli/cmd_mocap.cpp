@@ -1,12 +1,35 @@
-// anthrodyn mocap: measured motion (BVH) -> joint torques, joint forces and the root
-// residual wrench per frame (core/mocap/mocap_dynamics.hpp).
+// anthrodyn mocap: measured motion (BVH, optionally with force plates) -> ground reactions
+// under the feet, joint torques, joint forces and the residual left at the pelvis per frame
+// (core/mocap/mocap_dynamics.hpp).
 #include <iostream>
+#include <sstream>
 
 #include "apps/cli/cli.hpp"
 #include "core/human/human.hpp"
 #include "core/mocap/mocap_dynamics.hpp"
 
 namespace anthrodyn::cli {
+
+namespace {
+
+/// "NAME=r,NAME=l" -> (plate, foot) pairs.
+std::vector<std::pair<std::string, int>> parsePlateFeet(const std::string& text) {
+  std::vector<std::pair<std::string, int>> r;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const size_t eq = item.find('=');
+    const std::string name = eq == std::string::npos ? "" : item.substr(0, eq);
+    const std::string side = eq == std::string::npos ? "" : item.substr(eq + 1);
+    if (name.empty() || (side != "r" && side != "l"))
+      throw UsageError("--plate-feet \"" + text + "\": expected PLATE=r or PLATE=l, comma separated (e.g. ground=r,1_ground=l)");
+    r.emplace_back(name, side == "r" ? 0 : 1);
+  }
+  if (r.empty()) throw UsageError("--plate-feet: empty; expected PLATE=r or PLATE=l, comma separated");
+  return r;
+}
+
+}  // namespace
 
 int cmdMocap(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> specs = {
@@ -16,7 +39,15 @@ int cmdMocap(const std::vector<std::string>& argv) {
       {"--mass", "KG", "body mass [kg] (default 75)"},
       {"--population", "NAME", "segment mass table (see anthrodyn human --help)"},
       {"--unit", "U", "BVH length unit: auto (default: inferred from the skeleton height), m, cm, mm, in, cmu"},
-      {"--csv", "FILE", "output CSV: per frame q, torques, joint forces, root residual wrench"},
+      {"--map", "FILE", "JSON segment map {\"<segment>\": \"<BVH joint>\", ...} (any subset of pelvis, middle_trunk,\n"
+                        "                            upper_trunk, head, {r,l}_upper_arm, _forearm, _hand, _thigh, _shank, _foot);\n"
+                        "                            overrides the map found from the skeleton"},
+      {"--plates", "FILE", "measured ground reactions: OpenSim .mot/.sto or CSV (docs/mocap.md); in the BVH's world\n"
+                           "                            frame (Y up); they replace the estimate for the feet they carry"},
+      {"--plates-unit", "U", "length unit of the plates' centre-of-pressure columns: m (default) or mm"},
+      {"--plate-offset", "S", "plate time at the BVH's frame 0 [s] (default 0)"},
+      {"--plate-feet", "LIST", "plate-to-foot assignment, e.g. ground=r,1_ground=l (default: the nearest foot)"},
+      {"--csv", "FILE", "output CSV, one row per frame (columns below)"},
   };
   // The BVH file is the one positional argument; everything else goes to the option parser.
   std::vector<std::string> rest;
@@ -34,10 +65,15 @@ int cmdMocap(const std::vector<std::string>& argv) {
   }
   const Args args("mocap", rest, specs);
   if (args.help()) {
-    std::cout << usage("mocap", "anthrodyn mocap FILE.bvh --csv OUT [options]",
-                       "Inverse dynamics of measured motion: the BVH is retargeted onto the anthropometric human,\n"
-                       "differentiated (Savitzky-Golay) and run through RNEA (docs/mocap.md).",
-                       specs);
+    std::cout << usage("mocap", "FILE.bvh --csv OUT [options]",
+                       "Inverse dynamics of measured motion: the BVH is retargeted onto the anthropometric human\n"
+                       "(joints mapped from the skeleton itself), differentiated (Savitzky-Golay), the ground reaction\n"
+                       "under each foot is estimated from the kinematics (or taken from force plates) and RNEA runs with\n"
+                       "those foot forces applied; what they do not explain is the residual left at the pelvis\n"
+                       "(docs/mocap.md). Prints per joint the torque peaks in N m/kg.",
+                       specs)
+              << "\nCSV columns:\n"
+              << mocapCsvColumns();
     return 0;
   }
   if (bvh.empty()) throw UsageError("missing BVH file: anthrodyn mocap FILE.bvh --csv OUT");
@@ -48,9 +84,18 @@ int cmdMocap(const std::vector<std::string>& argv) {
   if (args.has("--mass")) p.mass = args.number("--mass", -1e300, 1e300, false, p.mass, true);
   p.population = args.get("--population", p.population);
   humanAnthropometry(p);  // validates every field with its range
-  const std::string unit = args.choice("--unit", {"auto", "m", "cm", "mm", "in", "cmu"}, "auto");
+  MocapRunInputs in;
+  in.unit = args.choice("--unit", {"auto", "m", "cm", "mm", "in", "cmu"}, "auto");
+  in.map_path = args.get("--map", "");
+  in.plates_path = args.get("--plates", "");
+  in.plates_unit = args.choice("--plates-unit", {"m", "mm"}, "m");
+  in.plate.time_offset = args.number("--plate-offset", -1e6, 1e6, false, 0.0, false);
+  if (args.has("--plate-feet")) in.plate.feet = parsePlateFeet(args.get("--plate-feet", ""));
+  if (in.plates_path.empty())
+    for (const char* o : {"--plates-unit", "--plate-offset", "--plate-feet"})
+      if (args.has(o)) throw UsageError(std::string(o) + ": needs --plates FILE");
   const std::string csv = args.required("--csv");
-  std::cerr << runMocap(bvh, p, unit, csv) << "\n";
+  std::cerr << runMocap(bvh, p, in, csv) << "\n";
   return 0;
 }
 

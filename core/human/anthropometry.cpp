@@ -385,6 +385,7 @@ Anthropometry computeAnthropometry(const AnthropometryInput& in) {
   }
   // Drillis & Contini proportions (Winter 2009, Fig. 4.1): ankle height, shoulder and hip widths.
   A.ankle_height = statureFraction("ankle_height", female) * H;
+  A.foot_breadth = statureFraction("foot_width", female) * H;
   const double shoulder_width = statureFraction("shoulder_width", female) * H;
   const double hip_width = statureFraction("hip_width", female) * H;
   // Leg chain (thigh HJC-KJC, shank KJC-AJC) stands vertically above the ankle.

@@ -1,19 +1,23 @@
 // From measured motion to joint torques and internal forces: BVH -> retargeted joint
-// angles -> smoothed velocities/accelerations -> inverse dynamics per frame.
+// angles -> smoothed velocities/accelerations -> ground reactions under the feet ->
+// inverse dynamics per frame with those foot forces applied.
 //
 // Per frame k (q_k, v_k, a_k from retargetBvh + differentiateTrajectory):
-//   tau_k = rnea(q_k, v_k, a_k)   with the free root included (RBDA Table 5.1), so
-//   * tau_k[6..38] are the joint torques per DOF [N m],
-//   * Data::f gives the spatial force every joint transmits parent -> child (body
-//     coordinates) -- the internal force distribution,
-//   * tau_k[0..5] is the root's "torque": the wrench [n; f] (pelvis frame, about the
-//     pelvis origin) that the environment (ground, apparatus) must apply to produce the
-//     measured motion. Its force part is exactly M (a_com - g) (Newton's second law for
-//     the whole body, since internal forces cancel); near zero in flight, about body
-//     weight when standing. With no force plates it is where contact forces appear.
+//  1. w_k = rnea(q_k, v_k, a_k)[0..5] with the free root included and no external forces:
+//     the wrench [n; f] the environment must apply to produce the measured motion (its
+//     force part is exactly M (a_com - g): internal forces cancel). Kept as external_*.
+//  2. The feet's share of it (core/mocap/ground_reaction.hpp: contact detection and a
+//     friction-cone split, or force plates).
+//  3. tau_k = rnea(q_k, v_k, a_k, f_ext) with the foot wrenches as external forces on the
+//     foot bodies (RBDA Table 5.1), so
+//     * tau_k[6..38] are the joint torques per DOF [N m], stance legs included,
+//     * Data::f gives the spatial force every joint transmits parent -> child (body
+//       coordinates) -- the internal force distribution,
+//     * tau_k[0..5] is what is left at the pelvis: the residual wrench the feet do not
+//       explain (pelvis frame, about the pelvis origin); small in support phases.
 // Optionally the same torques through LagrangeDynamics with every DOF's acceleration
-// prescribed (acceleration constraints in maximal coordinates): the multipliers are the
-// torques needed, and must agree with RNEA.
+// prescribed (acceleration constraints in maximal coordinates) and the same external forces:
+// the multipliers are the torques needed, and must agree with RNEA.
 #pragma once
 
 #include <iosfwd>
@@ -22,8 +26,11 @@
 
 #include "core/human/human.hpp"
 #include "core/io/bvh.hpp"
+#include "core/io/force_plates.hpp"
+#include "core/mocap/ground_reaction.hpp"
 #include "core/mocap/retarget.hpp"
 #include "core/mocap/savitzky_golay.hpp"
+#include "core/multibody/forces.hpp"
 
 namespace anthrodyn {
 
@@ -37,7 +44,13 @@ struct MocapOptions {
   /// 119 deg of pelvis yaw away from frame 1). 0.5 rad per frame = 60 rad/s at 120 Hz.
   double max_step_rad = 0.5;
   int trim_search = 5;
+  GroundOptions ground;                  ///< foot soles (required), contact thresholds, split
+  const ForcePlateData* plates = nullptr;  ///< measured ground reactions (optional)
+  PlateOptions plate;                    ///< their timing and foot assignment
 };
+
+/// MocapOptions with the foot soles of the human built from p (footSoles(humanAnthropometry(p))).
+MocapOptions mocapOptionsFor(const HumanParams& p);
 
 struct MocapResult {
   RetargetResult retarget;     ///< all frames of the file: q, units, scale, residuals
@@ -51,10 +64,14 @@ struct MocapResult {
   int half_width = 0;          ///< Savitzky-Golay half-window used [frames]
   double cutoff_hz = 0.0;      ///< its -3 dB cut-off [Hz]
   MatX v, a;                   ///< N x nv
-  MatX tau;                    ///< N x nv: rnea, root wrench first
+  MatX tau;                    ///< N x nv: rnea with the foot forces, root residual first
   std::vector<std::vector<Force>> joint_force;  ///< [frame][body]: Data::f (body coordinates)
-  MatX root_force_world;       ///< N x 3: force part of the root wrench, world [N]
+  MatX root_force_world;       ///< N x 3: force part of the residual left at the pelvis, world [N]
   MatX root_moment_com;        ///< N x 3: its moment about the CoM, world [N m]
+  MatX external_force_world;   ///< N x 3: the whole external wrench the motion needs, force, world [N]
+  MatX external_moment_com;    ///< N x 3: its moment about the CoM, world [N m]
+  FootReactions feet;          ///< per frame and foot: force, CoP, contact, from plates or estimated
+  std::string plates_source;   ///< the plate file, if any
   MatX com;                    ///< N x 3 [m]
   MatX com_acc;                ///< N x 3: d/dt of linear momentum / mass (Newton-Euler sum) [m/s^2]
   MatX tau_lagrange;           ///< N x nv when MocapOptions::lagrange (else empty)
@@ -63,26 +80,43 @@ struct MocapResult {
 
 /// Per-frame inverse dynamics of a sampled trajectory (q: N x nq, v, a: N x nv) into
 /// out.tau, joint_force, root_force_world, root_moment_com, com, com_acc (and the
-/// Lagrange route if `lagrange`). One Data workspace for all frames.
+/// Lagrange route if `lagrange`), with fext[k] (nbodies forces, body coordinates about the
+/// body origins) applied at frame k if given (root_* is then what is left at the root).
+/// One Data workspace for all frames.
 void inverseDynamicsTrajectory(const Model& model, const MatX& q, const MatX& v, const MatX& a, bool lagrange,
-                               MocapResult& out);
+                               MocapResult& out, const std::vector<ExternalForces>* fext = nullptr);
 
 /// The whole pipeline on a parsed BVH motion.
 MocapResult mocapInverseDynamics(const Model& model, const BvhMotion& motion, const MocapOptions& opt = {});
 
-/// CSV, one row per frame used: time (file frame x frame time); interior (1 = centred
-/// window, 0 = end frame); q (root position, quaternion x y z w, joint angles);
-/// v; a; tau per DOF; root wrench in the world (force, moment about the CoM); CoM and its
-/// acceleration; per body the joint force (body coordinates n, f). Header names columns
-/// by DOF/body name and unit.
+/// CSV, one row per frame used; the columns (mocapCsvColumns() documents them for --help):
+/// time (file frame x frame time); interior (1 = centred window, 0 = end frame); q (root
+/// position, quaternion x y z w, joint angles); v; a; tau per DOF [N m] and per kg of body
+/// mass [N m/kg]; the residual left at the pelvis in the world (force, moment about the
+/// CoM); the whole external wrench (same); CoM and its acceleration; per foot (r, l): contact
+/// flag, measured flag, force, centre of pressure, vertical free moment; per body the joint
+/// force (body coordinates n, f) and the same per kg. Header names columns by DOF/body name
+/// and unit.
 void writeMocapCsv(std::ostream& out, const Model& model, const MocapResult& r);
+/// The CSV's column groups, one line each, for `anthrodyn mocap --help`.
+std::string mocapCsvColumns();
 
-/// Entry point of `anthrodyn mocap FILE.bvh --sex --age --height --mass [--unit cm|in|m]
-/// --csv OUT`: reads the BVH, builds the human (buildHuman), runs the pipeline, writes the
-/// CSV to csv_path, and returns a human-readable summary (unit used and whether inferred,
-/// scale, cut-off, peak torques, residual force statistics). unit: "auto" (default),
-/// "m", "cm", "mm", "in", "cmu". Throws std::invalid_argument on bad input.
-std::string runMocap(const std::string& bvh_path, const HumanParams& human, const std::string& unit,
+/// What `anthrodyn mocap` reads besides the BVH.
+struct MocapRunInputs {
+  std::string unit = "auto";  ///< "auto", "m", "cm", "mm", "in", "cmu"
+  std::string map_path;       ///< JSON segment map (optional)
+  std::string plates_path;    ///< force plates, .mot/.sto/.csv (optional)
+  std::string plates_unit = "m";  ///< length unit of the plates' CoP columns: m or mm
+  PlateOptions plate;
+};
+
+/// Entry point of `anthrodyn mocap FILE.bvh --sex --age --height --mass [--unit] [--map]
+/// [--plates] --csv OUT`: reads the BVH (and map and plates), builds the human
+/// (buildHuman), runs the pipeline, writes the CSV to csv_path, and returns a
+/// human-readable summary (unit used and whether inferred, segment map, scale, cut-off,
+/// foot contact, residual left at the pelvis, peak joint torques per kg). Throws
+/// std::invalid_argument on bad input.
+std::string runMocap(const std::string& bvh_path, const HumanParams& human, const MocapRunInputs& in,
                      const std::string& csv_path);
 
 }  // namespace anthrodyn

@@ -1,7 +1,6 @@
 #include "core/mocap/retarget.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,11 +10,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad2Deg = 180.0 / kPi;
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 bool isLimb(int s) {
   switch (static_cast<Segment>(s)) {
@@ -74,50 +68,6 @@ Mat3 axisRot(const Vec3& a, double t) { return Eigen::AngleAxisd(t, a).toRotatio
 
 }  // namespace
 
-const std::vector<std::string>& bvhNameCandidates(int s) {
-  static const std::vector<std::string> table[kNumSegments] = {
-      /* pelvis       */ {"Hips", "hip", "pelvis", "root"},
-      /* middle_trunk */ {"Spine", "abdomen", "spine_01", "LowerBack"},
-      /* upper_trunk  */ {"Spine1", "chest", "Spine2", "spine_02"},
-      /* head         */ {"Head", "head"},
-      /* r_upper_arm  */ {"RightArm", "rShldr", "RightUpperArm", "upperarm_r"},
-      /* r_forearm    */ {"RightForeArm", "rForeArm", "RightLowerArm", "lowerarm_r"},
-      /* r_hand       */ {"RightHand", "rHand", "hand_r"},
-      /* l_upper_arm  */ {"LeftArm", "lShldr", "LeftUpperArm", "upperarm_l"},
-      /* l_forearm    */ {"LeftForeArm", "lForeArm", "LeftLowerArm", "lowerarm_l"},
-      /* l_hand       */ {"LeftHand", "lHand", "hand_l"},
-      /* r_thigh      */ {"RightUpLeg", "rThigh", "RightUpperLeg", "thigh_r"},
-      /* r_shank      */ {"RightLeg", "rShin", "RightLowerLeg", "calf_r"},
-      /* r_foot       */ {"RightFoot", "rFoot", "foot_r"},
-      /* l_thigh      */ {"LeftUpLeg", "lThigh", "LeftUpperLeg", "thigh_l"},
-      /* l_shank      */ {"LeftLeg", "lShin", "LeftLowerLeg", "calf_l"},
-      /* l_foot       */ {"LeftFoot", "lFoot", "foot_l"},
-  };
-  if (s < 0 || s >= kNumSegments) throw std::invalid_argument("segment " + std::to_string(s) + ": must be in [0, 16)");
-  return table[s];
-}
-
-BvhSegmentMap bvhSegmentMap(const BvhMotion& motion) {
-  BvhSegmentMap map;
-  for (int s = 0; s < kNumSegments; ++s) {
-    for (const std::string& cand : bvhNameCandidates(s)) {
-      for (const BvhJoint& j : motion.joints)
-        if (lower(j.name) == lower(cand)) {
-          map[s] = j.name;
-          break;
-        }
-      if (!map[s].empty()) break;
-    }
-    if (map[s].empty()) {
-      std::string c;
-      for (const std::string& n : bvhNameCandidates(s)) c += (c.empty() ? "" : ", ") + n;
-      throw std::invalid_argument(std::string("BVH name map: no joint for segment ") + segmentName(s) +
-                                  ": expected one of " + c + " (or give RetargetOptions::map)");
-    }
-  }
-  return map;
-}
-
 double jointAnglesFromRotation(const Joint& J, const Mat3& R, double* q) {
   switch (J.type) {
     case JointType::Euler: {
@@ -159,13 +109,15 @@ double jointAnglesFromRotation(const Joint& J, const Mat3& R, double* q) {
 
 RetargetResult retargetBvh(const BvhMotion& motion, const Model& model, const RetargetOptions& opt) {
   RetargetResult res;
-  res.map = opt.map ? *opt.map : bvhSegmentMap(motion);
+  {
+    SkeletonMap sm = mapBvhSkeleton(motion, opt.map ? *opt.map : BvhSegmentMap{});
+    res.map = std::move(sm.map);
+    res.map_summary = std::move(sm.summary);
+  }
+  checkSegmentMap(res.map, motion, "BVH segment map");
   int bvh[kNumSegments], body[kNumSegments];
   for (int s = 0; s < kNumSegments; ++s) {
     bvh[s] = motion.jointIndex(res.map[s]);
-    if (bvh[s] < 0)
-      throw std::invalid_argument(std::string("BVH name map: segment ") + segmentName(s) + " -> \"" + res.map[s] +
-                                  "\": no such joint in the file");
     body[s] = model.bodyIndex(opt.body_prefix + segmentName(s));
     if (body[s] < 0)
       throw std::invalid_argument(std::string("retargetBvh: model has no body \"") + opt.body_prefix + segmentName(s) +
@@ -214,6 +166,14 @@ RetargetResult retargetBvh(const BvhMotion& motion, const Model& model, const Re
   Mat3 C[kNumSegments];
   for (int s = 0; s < kNumSegments; ++s) {
     C[s] = Mat3::Identity();
+    if (s == static_cast<int>(Segment::RFoot) || s == static_cast<int>(Segment::LFoot)) {
+      // The foot has no bone we can align (its long axis is not the BVH foot bone's), so
+      // like the hand with the forearm it keeps its rest orientation relative to the shank:
+      // the rest pose's ankle is neutral. (CMU's splayed rest legs would otherwise leave
+      // the feet inverted by the splay, ~18 deg, through the whole walk.)
+      C[s] = C[segmentParent(s)];
+      continue;
+    }
     if (!isLimb(s)) continue;
     const int own = boneOwner(s), child = boneChild(own);
     const Vec3 d_bvh = W * (pw[bvh[child]] - pw[bvh[own]]);

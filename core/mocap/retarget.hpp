@@ -1,9 +1,9 @@
 // Retargeting a BVH skeleton's motion onto the anthrodyn human (16 segments, 39 DOF).
 //
 // Method (docs/mocap.md has the full account):
-//  1. Name map: each of our segments is driven by one BVH joint (the joint whose bone is
-//     that segment), found from a table of the common skeletons' names (CMU / Hahne BVH,
-//     three.js / Daz "pirouette", SFU), case-insensitively, or given explicitly.
+//  1. Segment map: each of our segments is driven by one BVH joint (the joint whose bone is
+//     that segment), found from the skeleton's tree and rest pose (core/mocap/skeleton_map.hpp:
+//     any humanoid naming), or given explicitly (any subset of the segments).
 //  2. World axes: BVH files are Y-up; the subject's left in the rest pose is the
 //     horizontal direction from the right to the left hip joint, anterior = left x up.
 //     W = [anterior; left; up] (rows, BVH coordinates) maps BVH vectors to ours (x
@@ -38,23 +38,17 @@
 
 #include "core/human/anthropometry.hpp"
 #include "core/io/bvh.hpp"
+#include "core/mocap/skeleton_map.hpp"
 #include "core/multibody/model.hpp"
 
 namespace anthrodyn {
 
-/// BVH joint driving each of our segments (index = Segment).
-using BvhSegmentMap = std::array<std::string, kNumSegments>;
-
-/// Candidate BVH joint names per segment, most common first (the documented name map).
-const std::vector<std::string>& bvhNameCandidates(int segment);
-/// Map found from bvhNameCandidates (case-insensitive exact match); throws
-/// std::invalid_argument naming the segment and the candidates if one is missing.
-BvhSegmentMap bvhSegmentMap(const BvhMotion& motion);
-
 struct RetargetOptions {
   BvhUnit unit = BvhUnit::Auto;  ///< file length unit; Auto = inferBvhUnit
   bool scale_to_subject = true;  ///< scale the root path by our leg length / the BVH's
-  const BvhSegmentMap* map = nullptr;  ///< explicit name map (nullptr = bvhSegmentMap)
+  /// Segments given explicitly (non-empty entries win; nullptr or "" = found from the
+  /// skeleton by mapBvhSkeleton).
+  const BvhSegmentMap* map = nullptr;
   std::string body_prefix;       ///< prefix of our body names in the model ("" for buildHuman)
 };
 
@@ -67,6 +61,7 @@ struct RetargetResult {
   double bvh_leg_m = 0.0;         ///< BVH thigh + shank length [m]
   double scale = 1.0;             ///< our leg / BVH leg (1 if !scale_to_subject)
   BvhSegmentMap map;
+  std::string map_summary;        ///< how the map was found (SkeletonMap::summary)
   Mat3 W = Mat3::Identity();      ///< BVH -> our axes
   std::array<double, kNumSegments> residual_max_deg{};  ///< max rotation the joint could not represent
   std::array<double, kNumSegments> residual_rms_deg{};
