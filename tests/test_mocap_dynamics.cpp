@@ -1,6 +1,8 @@
 // Inverse dynamics from motion capture: synthetic round trip (simulate -> BVH -> read ->
-// retarget -> differentiate -> RNEA recovers the applied torques), Newton's law for the
-// root residual on every frame, the Lagrange route, and the three real clips.
+// retarget -> differentiate -> RNEA recovers the applied torques) of a motion supported at
+// the pelvis (ground off), Newton's law for the external wrench on every frame, the residual
+// left at the pelvis by the foot forces, the Lagrange route, the three real clips and the
+// CSV. (Foot reactions themselves: tests/test_ground_reaction.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -101,6 +103,7 @@ TEST(Mocap, SyntheticRoundTripRecoversAppliedTorques) {
   MocapOptions opt;
   opt.retarget.unit = BvhUnit::Centimeter;
   opt.lagrange = true;
+  opt.ground.enabled = false;  // the environment lifts the pelvis: no foot forces
   const MocapResult r = mocapInverseDynamics(m, b, opt);
 
   // 1. Kinematics survive the BVH text and retargeting to rounding.
@@ -195,20 +198,20 @@ TEST(Mocap, SyntheticRoundTripRecoversAppliedTorques) {
   EXPECT_LT(r.lagrange_max_rel_diff, 1e-8);
 }
 
-TEST(Mocap, RootResidualIsNewtonOnEveryFrame) {
-  // F_root(world) = M (a_com - g): checked against two independent quantities on every
+TEST(Mocap, ExternalWrenchIsNewtonOnEveryFrame) {
+  // F_ext(world) = M (a_com - g): checked against two independent quantities on every
   // frame of a real clip: the Newton-Euler sum of body momenta rates (com_acc) and the
   // central difference of computeMomentum along (v, a). Exact identities, so 1e-6 of
   // body weight covers rounding (and the O(delta^2) ~ 1e-10 difference error).
   const Model m = buildHuman(HumanParams{});
   const BvhMotion b = readBvh(test::sourcePath("data/mocap/cmu_02_01_walk.bvh"));
-  const MocapResult r = mocapInverseDynamics(m, b);
+  const MocapResult r = mocapInverseDynamics(m, b, mocapOptionsFor(HumanParams{}));
   const double M = m.totalMass(), Wt = M * m.gravity.norm();
   Data data(m);
   const double delta = 1e-7;  // central difference: O(delta^2 |a|^3) and O(eps |h| / delta), both < 1e-6 N
   VecX qp(m.nq), qm(m.nq);
   for (int k = 0; k < r.q.rows(); ++k) {
-    const Vec3 F = r.root_force_world.row(k).transpose();
+    const Vec3 F = r.external_force_world.row(k).transpose();
     const Vec3 acom = r.com_acc.row(k).transpose();
     EXPECT_LT((F - M * (acom - m.gravity)).norm(), 1e-6 * Wt) << k;
     const VecX q = r.q.row(k).transpose(), v = r.v.row(k).transpose(), a = r.a.row(k).transpose();
@@ -229,11 +232,12 @@ TEST(Mocap, RealClipsGiveFiniteTorquesAndBodyWeightOnAverage) {
   for (const char* file : {"data/mocap/cmu_02_01_walk.bvh", "data/mocap/pirouette.bvh",
                            "data/mocap/sfu_0005_Walking001.bvh"}) {
     const BvhMotion b = readBvh(test::sourcePath(file));
-    MocapOptions opt;
+    MocapOptions opt = mocapOptionsFor(HumanParams{});
     opt.lagrange = true;
     const MocapResult r = mocapInverseDynamics(m, b, opt);
     ASSERT_TRUE(r.tau.allFinite()) << file;
     ASSERT_TRUE(r.root_force_world.allFinite()) << file;
+    ASSERT_TRUE(r.external_force_world.allFinite()) << file;
     for (const auto& fr : r.joint_force)
       for (const Force& f : fr) ASSERT_TRUE(f.allFinite()) << file;
     // Feet on the ground (walking, dancing): the environment carries the body weight on
@@ -241,18 +245,52 @@ TEST(Mocap, RealClipsGiveFiniteTorquesAndBodyWeightOnAverage) {
     // Statistics over the interior frames (centred windows; the ends are documented noisy).
     const int b0 = r.interior_begin, ni = r.interior_end - r.interior_begin;
     ASSERT_GT(ni, 100) << file;
-    const double mean_fz = r.root_force_world.col(2).segment(b0, ni).mean() / Wt;
+    const double mean_fz = r.external_force_world.col(2).segment(b0, ni).mean() / Wt;
     EXPECT_NEAR(mean_fz, 1.0, 0.15) << file;
     // Joint torques of everyday motion stay below a few hundred N m.
     const double peak = r.tau.middleRows(b0, ni).rightCols(m.nv - 6).cwiseAbs().maxCoeff();
     EXPECT_LT(peak, 600.0) << file;
+    // The Lagrange route, now with the foot forces as external forces, agrees with RNEA.
     EXPECT_LT(r.lagrange_max_rel_diff, 1e-8) << file;
     std::cout << file << ": unit " << bvhUnitName(r.retarget.unit) << ", scale " << r.retarget.scale << ", mean Fz/W "
-              << mean_fz << ", Fz/W range [" << r.root_force_world.col(2).segment(b0, ni).minCoeff() / Wt << ", "
-              << r.root_force_world.col(2).segment(b0, ni).maxCoeff() / Wt << "], trimmed " << r.first_frame
+              << mean_fz << ", Fz/W range [" << r.external_force_world.col(2).segment(b0, ni).minCoeff() / Wt << ", "
+              << r.external_force_world.col(2).segment(b0, ni).maxCoeff() / Wt << "], trimmed " << r.first_frame
               << " + " << b.numFrames() - r.first_frame - r.q.rows() << ", peak joint torque " << peak
               << " N m, Lagrange vs RNEA " << r.lagrange_max_rel_diff << "\n";
   }
+}
+
+TEST(Mocap, ResidualIsWhatTheFeetLeave) {
+  // RNEA with the foot wrenches applied: the root's residual in the world is the external
+  // wrench minus the feet's, on every frame (force, and moment about the CoM), and the
+  // joints above the pelvis do not see the feet at all (their torques are those of the run
+  // without foot forces).
+  const HumanParams p;
+  const Model m = buildHuman(p);
+  MocapOptions with = mocapOptionsFor(p), without = mocapOptionsFor(p);
+  without.ground.enabled = false;
+  const BvhMotion b = readBvh(test::sourcePath("data/mocap/cmu_02_01_walk.bvh"));
+  const MocapResult r = mocapInverseDynamics(m, b, with), r0 = mocapInverseDynamics(m, b, without);
+  const double Wt = m.totalMass() * m.gravity.norm();
+  ASSERT_EQ(r.q.rows(), r0.q.rows());
+  EXPECT_EQ(r0.feet.contact[0].sum() + r0.feet.contact[1].sum(), 0);
+  int contact = 0;
+  for (int k = 0; k < r.q.rows(); ++k) {
+    Vec3 F = Vec3::Zero(), Mc = Vec3::Zero();
+    const Vec3 c = r.com.row(k).transpose();
+    for (int f = 0; f < 2; ++f) {
+      const Vec3 ff = r.feet.wrench[f].block<1, 3>(k, 3).transpose(), n = r.feet.wrench[f].block<1, 3>(k, 0).transpose();
+      F += ff;
+      Mc += n - c.cross(ff);
+      contact += r.feet.contact[f][k];
+    }
+    EXPECT_LT((r.root_force_world.row(k).transpose() - (r.external_force_world.row(k).transpose() - F)).norm(), 1e-9 * Wt) << k;
+    EXPECT_LT((r.root_moment_com.row(k).transpose() - (r.external_moment_com.row(k).transpose() - Mc)).norm(), 1e-9 * Wt) << k;
+    EXPECT_LT((r0.root_force_world.row(k) - r.external_force_world.row(k)).norm(), 1e-9 * Wt) << k;
+    for (const char* d : {"lumbar_flexion", "neck_rotation", "r_shoulder_flexion", "l_elbow_flexion"})
+      EXPECT_NEAR(r.tau(k, m.dofIndex(d)), r0.tau(k, m.dofIndex(d)), 1e-9) << k << " " << d;
+  }
+  EXPECT_GT(contact, r.q.rows());  // a walk: at least one foot down in every frame on average
 }
 
 TEST(Mocap, RunMocapWritesTheCsv) {
@@ -261,20 +299,47 @@ TEST(Mocap, RunMocapWritesTheCsv) {
   p.sex = "female";
   p.height = 1.65;
   p.mass = 60;
-  const std::string summary = runMocap(test::sourcePath("data/mocap/sfu_0005_Walking001.bvh"), p, "in", out);
+  MocapRunInputs in;
+  in.unit = "in";
+  const std::string summary = runMocap(test::sourcePath("data/mocap/sfu_0005_Walking001.bvh"), p, in, out);
   EXPECT_NE(summary.find("unit: in (given)"), std::string::npos) << summary;
-  std::ifstream in(out);
+  EXPECT_NE(summary.find("r_ankle_dorsiflexion"), std::string::npos) << summary;  // the per-kg peaks table
+  EXPECT_NE(summary.find("residual left at the pelvis"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("foot contact: r"), std::string::npos) << summary;
+  std::ifstream csv(out);
   std::string line;
   int lines = 0;
   size_t cols = 0;
-  while (std::getline(in, line)) {
+  std::vector<std::string> header;
+  long tau_col = -1, per_kg_col = -1, fz_col = -1;
+  while (std::getline(csv, line)) {
     const size_t c = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-    if (lines == 0) cols = c;
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (lines == 0) {
+      cols = c;
+      header = cells;
+      auto col = [&](const std::string& n) { return std::find(header.begin(), header.end(), n) - header.begin(); };
+      tau_col = col("tau_r_knee_flexion");
+      per_kg_col = col("tau_r_knee_flexion_per_kg");
+      fz_col = col("r_foot_Fz_N");
+      ASSERT_LT(static_cast<size_t>(per_kg_col), header.size());
+      ASSERT_LT(static_cast<size_t>(fz_col), header.size());
+      for (const char* n : {"l_foot_contact", "l_foot_measured", "l_foot_cop_x_m", "l_foot_Tz_Nm", "ext_Fz_N", "root_Fz_N",
+                            "f_r_shank_fz_N_per_kg"})
+        EXPECT_NE(std::find(header.begin(), header.end(), n), header.end()) << n;
+    } else {
+      EXPECT_NEAR(std::stod(cells[per_kg_col]), std::stod(cells[tau_col]) / p.mass, 1e-6) << "line " << lines + 1;
+      EXPECT_GE(std::stod(cells[fz_col]), 0.0) << "line " << lines + 1;
+    }
     EXPECT_EQ(c, cols) << "line " << lines + 1;
     ++lines;
   }
   EXPECT_EQ(lines, 271);  // header + 270 frames
-  // time, interior + q (40) + v, a, tau (3 x 39) + root wrench (6) + CoM (6) + 16 bodies x 6.
-  EXPECT_EQ(cols, 2u + 40u + 117u + 6u + 6u + 96u);
-  EXPECT_THROW(runMocap(test::sourcePath("data/mocap/sfu_0005_Walking001.bvh"), p, "furlong", out), std::invalid_argument);
+  // time, interior + q (40) + v, a, tau, tau per kg (4 x 39) + root residual and external wrench
+  // (2 x 6) + CoM (6) + 2 feet x 9 + 16 bodies x 6, absolute and per kg.
+  EXPECT_EQ(cols, 2u + 40u + 156u + 12u + 6u + 18u + 192u);
+  in.unit = "furlong";
+  EXPECT_THROW(runMocap(test::sourcePath("data/mocap/sfu_0005_Walking001.bvh"), p, in, out), std::invalid_argument);
 }

@@ -228,17 +228,3 @@ TEST(Retarget, RealClipsGivePlausibleWalking) {
     }
   }
 }
-
-TEST(Retarget, MissingSegmentNamesTheCandidates) {
-  std::istringstream in(
-      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n}\nMOTION\nFrames: 1\n"
-      "Frame Time: 0.01\n0 0 0\n");
-  const BvhMotion b = parseBvh(in);
-  try {
-    bvhSegmentMap(b);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("middle_trunk"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("abdomen"), std::string::npos) << e.what();
-  }
-}

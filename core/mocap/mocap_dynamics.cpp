@@ -291,11 +291,15 @@ std::string runMocap(const std::string& bvh_path, const HumanParams& human, cons
   const GroundOptions& g = opt.ground;
   s << "ground: floor z = " << r.feet.floor_z << " m" << (r.feet.floor_estimated ? " (median of the lowest sole point)" : "")
     << "; contact when a sole point is < " << g.contact_height << " m above it and slower than " << g.contact_speed
-    << " m/s; friction cone " << g.friction << "\n";
+    << " m/s; friction cone " << g.friction << "; soles levelled by r " << r.feet.sole_tilt_deg[0] << ", l "
+    << r.feet.sole_tilt_deg[1] << " deg\n";
+  for (const std::string& n : r.feet.notes)
+    if (n.rfind("plate ", 0) != 0) s << "  " << n << "\n";
   if (!r.plates_source.empty()) {
     s << "force plates: " << r.plates_source << " (" << plates.plates.size() << " plate(s), " << plates.time.size()
       << " samples; their wrench replaces the estimate for the foot they carry)\n";
-    for (const std::string& n : r.feet.notes) s << "  " << n << "\n";
+    for (const std::string& n : r.feet.notes)
+      if (n.rfind("plate ", 0) == 0) s << "  " << n << "\n";
   }
   s << "statistics over the " << ni << " interior frames (the first/last " << r.half_width
     << " use shifted windows and are noisier; CSV column 'interior')\n";

@@ -166,14 +166,6 @@ RetargetResult retargetBvh(const BvhMotion& motion, const Model& model, const Re
   Mat3 C[kNumSegments];
   for (int s = 0; s < kNumSegments; ++s) {
     C[s] = Mat3::Identity();
-    if (s == static_cast<int>(Segment::RFoot) || s == static_cast<int>(Segment::LFoot)) {
-      // The foot has no bone we can align (its long axis is not the BVH foot bone's), so
-      // like the hand with the forearm it keeps its rest orientation relative to the shank:
-      // the rest pose's ankle is neutral. (CMU's splayed rest legs would otherwise leave
-      // the feet inverted by the splay, ~18 deg, through the whole walk.)
-      C[s] = C[segmentParent(s)];
-      continue;
-    }
     if (!isLimb(s)) continue;
     const int own = boneOwner(s), child = boneChild(own);
     const Vec3 d_bvh = W * (pw[bvh[child]] - pw[bvh[own]]);

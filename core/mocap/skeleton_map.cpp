@@ -15,12 +15,14 @@ namespace {
 
 // Drillis & Contini stature fractions (data/anthropometry/segment_lengths_from_stature.csv, set A).
 constexpr double kThigh = 0.245, kShank = 0.246, kHipHalfWidth = 0.191 / 2;
-constexpr double kUpperArm = 0.186, kForearm = 0.146, kShoulderHalfWidth = 0.259 / 2;
-constexpr double kLateralSigma = 0.05;  // tolerance of the proximal joint's lateral offset [H]
+constexpr double kAnkleToToe = 0.152 * 0.78;  // foot length less the heel behind the ankle (0.22, human.cpp)
+constexpr double kUpperArm = 0.186, kForearm = 0.146, kHand = 0.108, kShoulderHalfWidth = 0.259 / 2;
+constexpr double kLateralSigma = 0.02;  // tolerance of a too medial proximal joint [H]
+constexpr double kSkip = 0.05;          // cost of each joint between the three chosen ones
 constexpr double kFootBand = 0.15;      // end points this close to the lowest point are feet [H]
 constexpr double kMidline = 0.15;       // head top: at most this far from the pelvis horizontally [H]
 constexpr double kArmReach = 0.25;      // a side branch reaching farther is an arm [H]
-constexpr double kHeadBelowTop = 0.04;  // the head joint is at least this far below the head top [H]
+constexpr double kHeadBone = 0.03;      // the head joint's bone is at least this long [H]
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -129,8 +131,8 @@ class SkeletonMapper {
     findArms();
     Limb leg[2], arm[2];
     for (int k = 0; k < 2; ++k) {
-      leg[k] = limb(legs_[k], pelvis_, kThigh, kShank, kHipHalfWidth, "leg");
-      arm[k] = limb(arms_[k].first, arms_[k].second, kUpperArm, kForearm, kShoulderHalfWidth, "arm");
+      leg[k] = limb(legs_[k], pelvis_, kThigh, kShank, kAnkleToToe, kHipHalfWidth, "leg");
+      arm[k] = limb(arms_[k].first, arms_[k].second, kUpperArm, kForearm, kHand, kShoulderHalfWidth, "arm");
     }
     // Left/right (step 7).
     Vec3 ant = Vec3::Zero();
@@ -281,13 +283,13 @@ class SkeletonMapper {
   }
 
   /// Step 5 on the subtree of c (attached at joint `at`).
-  Limb limb(int c, int at, double a, double b, double lateral, const char* what) const {
+  Limb limb(int top, int at, double a, double b, double c, double lateral, const char* what) const {
     const EndPoint* far = nullptr;
     for (const EndPoint& e : s_.ends)
-      if (s_.isAncestor(c, e.owner) && (!far || (e.x - s_.p[at]).norm() > (far->x - s_.p[at]).norm())) far = &e;
+      if (s_.isAncestor(top, e.owner) && (!far || (e.x - s_.p[at]).norm() > (far->x - s_.p[at]).norm())) far = &e;
     Limb L;
-    if (!far) fail(std::string("the ") + what + " from " + s_.name(c) + " has no end point", found());
-    const std::vector<int> path = s_.path(c, far->owner);
+    if (!far) fail(std::string("the ") + what + " from " + s_.name(top) + " has no end point", found());
+    const std::vector<int> path = s_.path(top, far->owner);
     // Groups of joints at one position: (first joint, position, all markers).
     struct G {
       int j;
@@ -313,9 +315,12 @@ class SkeletonMapper {
         for (int k = j + 1; k < ng && k + 1 < np; ++k) {
           if (g[i].marker || g[j].marker || g[k].marker) continue;
           const double l1 = (pts[j] - pts[i]).norm() / s_.H, l2 = (pts[k] - pts[j]).norm() / s_.H;
+          const double l3 = (far->x - pts[k]).norm() / s_.H;
           const double d = Skeleton::horizontal(pts[i] - s_.p[pelvis_]) / s_.H;
+          const double medial = std::max(0.0, 0.5 * lateral - d) / kLateralSigma;  // proximal joint near the midline
           const double cost = std::pow(std::log(l1 / a), 2) + std::pow(std::log(l2 / b), 2) +
-                              std::pow((d - lateral) / kLateralSigma, 2);
+                              std::pow(std::log(std::max(l3, 1e-6) / c), 2) + medial * medial +
+                              kSkip * (k - i - 2);  // joints skipped inside the two bones
           if (cost < best) {
             best = cost;
             L.proximal = g[i].j;
@@ -331,6 +336,13 @@ class SkeletonMapper {
            found());
     L.tip = far->x;
     return L;
+  }
+
+  /// End of spine joint i's bone: the next distinct point up the spine, or the head top.
+  Vec3 nextOnSpine(size_t i) const {
+    for (size_t k = i + 1; k < spine_.size(); ++k)
+      if ((s_.p[spine_[k]] - s_.p[spine_[i]]).norm() > s_.tol) return s_.p[spine_[k]];
+    return top_;
   }
 
   /// Step 6.
@@ -360,14 +372,8 @@ class SkeletonMapper {
     for (int i = 0; i <= branch; ++i) {
       const int j = spine_[i];
       if (s_.marker[j]) continue;
-      Vec3 next = top_;
-      for (size_t k = i + 1; k < spine_.size(); ++k)
-        if ((s_.p[spine_[k]] - s_.p[j]).norm() > s_.tol) {
-          next = s_.p[spine_[k]];
-          break;
-        }
       cand.push_back(i);
-      mid.push_back(0.5 * (frac(s_.p[j].y()) + frac(next.y())));
+      mid.push_back(0.5 * (frac(s_.p[j].y()) + frac(nextOnSpine(i).y())));
     }
     if (cand.empty()) fail("no spine joint below the arms", found());
     int im = 0, iu = 0;
@@ -382,9 +388,9 @@ class SkeletonMapper {
     Trunk t{spine_[cand[im]], spine_[cand[iu]], -1};
     for (size_t k = cand[iu] + 1; k < spine_.size(); ++k) {
       const int j = spine_[k];
-      if (!s_.marker[j] && top_.y() - s_.p[j].y() >= kHeadBelowTop * s_.H) t.head = j;
+      if (!s_.marker[j] && (nextOnSpine(k) - s_.p[j]).norm() >= kHeadBone * s_.H) t.head = j;
     }
-    if (t.head < 0) fail("no head joint above the upper trunk joint " + s_.name(t.upper), found());
+    if (t.head < 0) fail("no head joint (with a bone) above the upper trunk joint " + s_.name(t.upper), found());
     return t;
   }
 

@@ -17,18 +17,24 @@
 //  5. Limb joints by segment lengths: along each limb's path to its farthest end point
 //     (zero-length runs of joints grouped, the first joint of a group driving it), the
 //     (proximal, middle, distal) joint triple minimising
-//       ln^2(l1 / (a H)) + ln^2(l2 / (b H)) + ((d - c H) / 0.05 H)^2
-//     with l1, l2 the two bone lengths and d the proximal joint's horizontal distance from
-//     P, is thigh/shank/foot (a, b, c = 0.245, 0.246, 0.0955) or upper arm/forearm/hand
-//     (0.186, 0.146, 0.1295): Drillis & Contini's stature fractions (Winter 2009, Fig. 4.1;
-//     data/anthropometry/segment_lengths_from_stature.csv). This tells a clavicle from an
-//     upper arm whatever they are called (CMU's "LeftShoulder" is a clavicle, Biovision's is
-//     the shoulder joint).
+//       ln^2(l1 / (a H)) + ln^2(l2 / (b H)) + ln^2(l3 / (c H)) + (max(0, w H / 2 - d) / 0.02 H)^2
+//       + 0.05 (number of joints between the three, inside the two bones)
+//     with l1, l2 the two bones, l3 the distal joint's distance to the limb's end and d the
+//     proximal joint's horizontal distance from P, is thigh/shank/foot (a, b, c, w = 0.245,
+//     0.246, 0.119, 0.0955) or upper arm/forearm/hand (0.186, 0.146, 0.108, 0.1295): Drillis
+//     & Contini's stature fractions (Winter 2009, Fig. 4.1; data/anthropometry/
+//     segment_lengths_from_stature.csv; c of the foot: ankle to toe tip, 0.78 of the foot).
+//     The last term refuses a proximal joint nearer the midline than half the hip/shoulder
+//     half-width: that tells a clavicle from an upper arm whatever they are called (CMU's
+//     "LeftShoulder" is a clavicle, Biovision's is the shoulder joint), and the skipped-joint
+//     cost prefers consecutive joints (a clavicle plus upper arm can match an upper arm's
+//     length; twist joints inside a bone cost little against a wrong triple).
 //  6. Trunk: of the spine joints up to the arms' attachment, the pair (lower, upper) whose
 //     bone intervals' mid-heights (as fractions of P -> head top) are closest to our
 //     middle and upper trunk's (de Leva's OMPH-XYPH and XYPH-CERV of the default male)
 //     drive middle_trunk and upper_trunk; the head is the highest spine joint above them
-//     at least 0.04 H below the head top.
+//     whose bone (to the next spine joint or the head top) is at least 0.03 H long (so eye
+//     joints and end markers on the head are not taken for it).
 //  7. Left/right: anterior is the mean horizontal direction from the ankles to the toe ends,
 //     left = up x anterior; each leg and arm is on the side of its proximal joint. Only if
 //     the feet give no direction are names used as hints (Left/L_/l prefixes), else the
