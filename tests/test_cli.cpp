@@ -514,6 +514,130 @@ TEST(CliMocap, WalkClipGivesTorquesCsv) {
   EXPECT_NE(header.find("r_knee_flexion"), std::string::npos) << header;
   EXPECT_GT(countLines(text), 300);  // 344 frames, minus trimmed end frames
   EXPECT_NE(r.err.find("unit"), std::string::npos) << r.err;  // the summary says which unit was used
+  // ground reactions: per-foot columns, normalised torques; the summary's contact, residual
+  // and the per-joint peaks in N m/kg
+  for (const char* c : {"r_foot_Fz_N", "l_foot_cop_x_m", "r_foot_contact", "tau_r_ankle_dorsiflexion_per_kg", "ext_Fz_N"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+  for (const char* c : {"segment map from the skeleton: pelvis Hips", "foot contact: r", "residual left at the pelvis",
+                        "joint torque peaks per kg of body mass", "r_ankle_dorsiflexion", "N m/kg"})
+    EXPECT_NE(r.err.find(c), std::string::npos) << c << "\n" << r.err;
+}
+
+TEST(CliMocap, HelpNamesTheCsvColumnsOnce) {
+  const CliRun r = run("mocap --help");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("usage: anthrodyn mocap FILE.bvh --csv OUT [options]\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("anthrodyn mocap anthrodyn mocap"), std::string::npos) << r.out;
+  for (const char* c : {"--map FILE", "--plates FILE", "--plates-unit", "--plate-offset", "--plate-feet", "CSV columns:",
+                        "tau_<dof>_per_kg", "{r,l}_foot_cop_{x,y,z}_m", "root_{Fx,Fy,Fz}_N", "ext_{Fx,Fy,Fz}_N"})
+    EXPECT_NE(r.out.find(c), std::string::npos) << c << "\n" << r.out;
+}
+
+namespace {
+
+/// A Biovision-named skeleton (LeftHip/LeftKnee/LeftAnkle, Chest/Chest2, LeftCollar/
+/// LeftShoulder/LeftElbow/LeftWrist), cm, standing, two frames; without the right arm when
+/// `right_arm` is false.
+std::string biovisionBvh(bool right_arm) {
+  std::ostringstream o;
+  o << "HIERARCHY\nROOT Hips\n{\n OFFSET 0 93 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+  for (const char* side : {"Left", "Right"}) {
+    const double x = side[0] == 'L' ? 9 : -9;
+    o << " JOINT " << side << "Hip\n {\n  OFFSET " << x << " 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "  JOINT " << side << "Knee\n  {\n   OFFSET 0 -42 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "   JOINT " << side << "Ankle\n   {\n    OFFSET 0 -44 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "    End Site\n    {\n     OFFSET 0 -7 20\n    }\n   }\n  }\n }\n";
+  }
+  o << " JOINT Chest\n {\n  OFFSET 0 15 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    << "  JOINT Chest2\n  {\n   OFFSET 0 20 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    << "   JOINT Neck\n   {\n    OFFSET 0 23 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    << "    JOINT Head\n    {\n     OFFSET 0 10 0\n     CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    << "     End Site\n     {\n      OFFSET 0 14 0\n     }\n    }\n   }\n";
+  for (const char* side : {"Left", "Right"}) {
+    if (side[0] == 'R' && !right_arm) continue;
+    const double x = side[0] == 'L' ? 1 : -1;
+    o << "   JOINT " << side << "Collar\n   {\n    OFFSET " << 2 * x << " 20 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "    JOINT " << side << "Shoulder\n    {\n     OFFSET " << 18 * x << " 0 0\n     CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "     JOINT " << side << "Elbow\n     {\n      OFFSET 0 -29 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "      JOINT " << side << "Wrist\n      {\n       OFFSET 0 -26 0\n       CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "       End Site\n       {\n        OFFSET 0 -18 0\n       }\n      }\n     }\n    }\n   }\n";
+  }
+  o << "  }\n }\n}\nMOTION\nFrames: 40\nFrame Time: 0.0083333\n";
+  const int channels = 6 + 3 * (right_arm ? 18 : 14);
+  for (int f = 0; f < 40; ++f) {
+    for (int c = 0; c < channels; ++c) o << (c ? " " : "") << (c == 1 ? 93.0 : 0.0);
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+TEST(CliMocap, AnyHumanoidNamingAndTheMapFile) {
+  // Biovision's names map from the skeleton (the issue's example); a skeleton it cannot
+  // map names what it found and the --map option; a complete --map makes it go.
+  writeText(tmp("bio.bvh"), biovisionBvh(true));
+  CliRun r = run("mocap " + tmp("bio.bvh") + " --csv " + tmp("bio.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("legs LeftHip>LeftKnee>LeftAnkle"), std::string::npos) << r.err;
+  writeText(tmp("onearm.bvh"), biovisionBvh(false));
+  expectBadInput("mocap " + tmp("onearm.bvh") + " --csv " + tmp("x.csv"),
+                 {"expected exactly two arms", "Found: legs from LeftHip and RightHip", "1 arm branch(es) LeftCollar",
+                  "--map FILE.json", "the file's joints: Hips, LeftHip"});
+  writeText(tmp("onearm.json"), R"({"pelvis": "Hips", "middle_trunk": "Chest", "upper_trunk": "Chest2", "head": "Head",
+    "l_upper_arm": "LeftShoulder", "l_forearm": "LeftElbow", "l_hand": "LeftWrist",
+    "r_upper_arm": "Chest2", "r_forearm": "Chest2", "r_hand": "Chest2",
+    "l_thigh": "LeftHip", "l_shank": "LeftKnee", "l_foot": "LeftAnkle",
+    "r_thigh": "RightHip", "r_shank": "RightKnee", "r_foot": "RightAnkle"})");
+  r = run("mocap " + tmp("onearm.bvh") + " --map " + tmp("onearm.json") + " --csv " + tmp("x.csv"));
+  EXPECT_NE(r.err.find("zero-length bone for segment r_upper_arm"), std::string::npos) << r.err;  // the map is taken as given
+  // map file errors
+  writeText(tmp("m1.json"), R"({"head": "Neck", "r_uperarm": "RightShoulder"})");
+  expectBadInput("mocap " + tmp("bio.bvh") + " --map " + tmp("m1.json") + " --csv " + tmp("x.csv"),
+                 {"m1.json: unknown segment \"r_uperarm\": expected one of pelvis"});
+  writeText(tmp("m2.json"), R"({"head": "Noggin"})");
+  expectBadInput("mocap " + tmp("bio.bvh") + " --map " + tmp("m2.json") + " --csv " + tmp("x.csv"),
+                 {"m2.json: segment head -> \"Noggin\": no such joint in the BVH", "its joints: Hips"});
+  writeText(tmp("m3.json"), "{\"head\": \"Neck\",\n \"pelvis\" }");
+  expectBadInput("mocap " + tmp("bio.bvh") + " --map " + tmp("m3.json") + " --csv " + tmp("x.csv"),
+                 {"m3.json: line 2, column", "malformed JSON"});
+  expectBadInput("mocap " + tmp("bio.bvh") + " --map " + tmp("none.json") + " --csv " + tmp("x.csv"), {"none.json", "cannot open"});
+  // a partial map that overrides one segment
+  writeText(tmp("m4.json"), R"({"head": "Neck"})");
+  r = run("mocap " + tmp("bio.bvh") + " --map " + tmp("m4.json") + " --csv " + tmp("x.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 segment(s) given"), std::string::npos) << r.err;
+}
+
+TEST(CliMocap, ForcePlates) {
+  const std::string walk = test::sourcePath("data/mocap/sfu_0005_Walking001.bvh");
+  const std::string labels = "time\tground_force_vx\tground_force_vy\tground_force_vz\tground_force_px\tground_force_py\t"
+                             "ground_force_pz\n";
+  // An unloaded plate over the whole clip: read, reported, and the estimate stays.
+  std::string mot = "grf.mot\nendheader\n" + labels;
+  for (int k = 0; k <= 300; ++k) mot += std::to_string(0.01 * k) + "\t0\t0\t0\t0\t0\t0\n";
+  writeText(tmp("empty.mot"), mot);
+  CliRun r = run("mocap " + walk + " --plates " + tmp("empty.mot") + " --csv " + tmp("p.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("force plates: " + tmp("empty.mot") + " (1 plate(s), 301 samples"), std::string::npos) << r.err;
+  // Bad plate files and options, each on one line naming file and line.
+  writeText(tmp("nocol.mot"), "grf.mot\nendheader\ntime\tground_force_vx\tground_force_vy\tground_force_px\tground_force_py\t"
+                              "ground_force_pz\n0\t0\t0\t0\t0\t0\n");
+  expectBadInput("mocap " + walk + " --plates " + tmp("nocol.mot") + " --csv " + tmp("x.csv"),
+                 {"nocol.mot: line 3: plate \"ground\": no column ground_force_vz"});
+  writeText(tmp("unsorted.mot"), "grf.mot\nendheader\n" + labels + "0.1\t0\t0\t0\t0\t0\t0\n0.05\t0\t0\t0\t0\t0\t0\n");
+  expectBadInput("mocap " + walk + " --plates " + tmp("unsorted.mot") + " --csv " + tmp("x.csv"),
+                 {"unsorted.mot: line 5: time 0.05 is not after the previous row's 0.1 (line 4)"});
+  writeText(tmp("nan.csv"), "time,Fx,Fy,Fz,COPx,COPy,COPz\n0,0,0,0,0,0,0\n0.1,0,NaN,0,0,0,0\n");
+  expectBadInput("mocap " + walk + " --plates " + tmp("nan.csv") + " --csv " + tmp("x.csv"),
+                 {"nan.csv: line 3: column 3 (Fy) = NaN: expected a finite number"});
+  expectBadInput("mocap " + walk + " --plates " + tmp("empty.mot") + " --plate-feet ground=x --csv " + tmp("x.csv"),
+                 {"--plate-feet", "PLATE=r"});
+  expectBadInput("mocap " + walk + " --plates " + tmp("empty.mot") + " --plate-feet grund=r --csv " + tmp("x.csv"),
+                 {"plate \"grund\" (given a foot): no such plate; the plates are ground"});
+  expectBadInput("mocap " + walk + " --plate-offset 0.2 --csv " + tmp("x.csv"), {"--plate-offset", "needs --plates"});
+  expectBadInput("mocap " + walk + " --plates " + tmp("empty.mot") + " --plates-unit km --csv " + tmp("x.csv"),
+                 {"--plates-unit"});
 }
 
 TEST(CliMocap, BadInputs) {
