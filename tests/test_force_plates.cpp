@@ -19,14 +19,6 @@ ForcePlateData parseText(const std::string& text, const std::string& src = "grf.
   return parseForcePlates(in, src, f, unit);
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 const char* kHeader = "walk_grf.mot\nversion=1\nnRows=2\nnColumns=10\ninDegrees=no\nendheader\n";
 const char* kLabels = "time\tground_force_vx\tground_force_vy\tground_force_vz\tground_force_px\tground_force_py\t"
@@ -117,14 +109,14 @@ TEST(ForcePlates, MalformedFilesNameFileLineAndColumn) {
       {"grf.mot\nendheader\n", "grf.mot: line 3: expected a line of column labels"},
   };
   for (const auto& c : cases) {
-    const std::string msg = messageOf([&] { parseText(c.first); });
+    const std::string msg = test::errorMessage([&] { parseText(c.first); });
     EXPECT_NE(msg.find(c.second), std::string::npos) << "expected: " << c.second << "\n   got: " << msg;
   }
   // A .mot without its header end, and a file that is not there.
-  EXPECT_NE(messageOf([&] { parseText(l + row1, "grf.mot", ForcePlateFormat::Mot); }).find("no \"endheader\" line"),
+  EXPECT_NE(test::errorMessage([&] { parseText(l + row1, "grf.mot", ForcePlateFormat::Mot); }).find("no \"endheader\" line"),
             std::string::npos);
-  EXPECT_NE(messageOf([] { readForcePlates("/nonexistent/grf.mot"); }).find("/nonexistent/grf.mot\": cannot open"),
+  EXPECT_NE(test::errorMessage([] { readForcePlates("/nonexistent/grf.mot"); }).find("/nonexistent/grf.mot\": cannot open"),
             std::string::npos);
-  EXPECT_NE(messageOf([&] { parseText(h + l + row1, "grf.mot", ForcePlateFormat::Auto, -1.0); }).find("length unit"),
+  EXPECT_NE(test::errorMessage([&] { parseText(h + l + row1, "grf.mot", ForcePlateFormat::Auto, -1.0); }).find("length unit"),
             std::string::npos);
 }

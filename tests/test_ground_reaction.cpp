@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/algorithms/aba.hpp"
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/momentum.hpp"
 #include "core/algorithms/rnea.hpp"
@@ -152,6 +153,15 @@ TEST(GroundReaction, SyntheticStanceRecoversTheFootForce) {
   // The ground truth is consistent: no root torque is left once the foot force is applied,
   // and forward dynamics with those torques and that force reproduce the accelerations.
   EXPECT_LT(s.Tau.leftCols(6).cwiseAbs().maxCoeff(), 1e-8 * Wt);
+  const int rf = m.bodyIndex("r_foot");
+  for (int k = 0; k < N; k += 40) {  // a few frames: the torque-driven human under that foot force
+    const VecX q = s.Q.row(k).transpose(), v = s.V.row(k).transpose(), tau = s.Tau.row(k).transpose();
+    ExternalForces fx(m.nbodies(), Force::Zero());
+    forwardKinematics(m, data, q);
+    fx[rf] = data.X0[rf].applyForce(s.W.row(k).transpose());
+    const VecX qdd = aba(m, data, q, v, tau, &fx);
+    EXPECT_LT((qdd - s.A.row(k).transpose()).cwiseAbs().maxCoeff(), 1e-6) << k;
+  }
   // The foot force stays physical: pushing, inside the friction cone, CoP inside the sole.
   for (int k = 0; k < N; ++k) {
     EXPECT_GT(s.W(k, 5), 0.9 * Wt) << k;
@@ -207,11 +217,11 @@ TEST(GroundReaction, SyntheticStanceRecoversTheFootForce) {
 
 namespace {
 
-/// The stance's true foot wrench sampled at `rate` Hz as one force plate "ground" in the
+/// A stance's true foot wrench, at its sampling rate, as one force plate "ground" in the
 /// BVH's world frame (Y up: BVH X = our y, Y = our z, Z = our x; metres), scaled by `gain`.
-ForcePlateData stancePlate(const Model& m, const FootSoles& soles, double rate, double seconds, double gain) {
-  const int n = static_cast<int>(std::lround(seconds * rate)) + 1;
-  const Stance fine = simulateStance(m, soles, n, 1.0 / rate);
+ForcePlateData stancePlate(const Stance& fine, double gain) {
+  const int n = static_cast<int>(fine.W.rows());
+  const double rate = 1.0 / fine.dt;
   Mat3 W;  // BVH -> ours (humanToBvh's axes)
   W << 0, 0, 1, 1, 0, 0, 0, 1, 0;
   ForcePlateData d;
@@ -245,10 +255,11 @@ TEST(GroundReaction, PlatesReplaceTheEstimateAndLeaveTheMismatchAtThePelvis) {
   const Stance s = simulateStance(m, soles, 241);
   const BvhMotion b = stanceBvh(m, s);
   const double Wt = m.totalMass() * m.gravity.norm();
+  const Stance fine = simulateStance(m, soles, 1921, 1.0 / 960.0);  // the same stance at 960 Hz for 2 s
   for (double gain : {1.0, 1.05}) {
     // Through the .mot text (writer -> reader), 960 Hz, 10 significant digits.
     std::stringstream io;
-    writeForcePlatesMot(io, stancePlate(m, soles, 960.0, 2.0, gain));
+    writeForcePlatesMot(io, stancePlate(fine, gain));
     const ForcePlateData plates = parseForcePlates(io, "plate.mot");
     MocapOptions opt = mocapOptionsFor(p);
     opt.retarget.unit = BvhUnit::Centimeter;

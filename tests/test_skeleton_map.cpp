@@ -274,14 +274,6 @@ void expectMap(const BvhSegmentMap& got, const BvhSegmentMap& want, const std::s
   for (int s = 0; s < kNumSegments; ++s) EXPECT_EQ(got[s], want[s]) << what << ": " << segmentName(s);
 }
 
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 }  // namespace
 
@@ -363,7 +355,7 @@ TEST(SkeletonMap, UnmappableSkeletonSaysWhatItFoundAndHowToGiveTheMap) {
                          }),
           s.end());
   const BvhMotion b = parse(s);
-  const std::string msg = messageOf([&] { bvhSegmentMap(b); });
+  const std::string msg = test::errorMessage([&] { bvhSegmentMap(b); });
   for (const char* part : {"BVH skeleton: expected exactly two arms", "Found: legs from LeftHip and RightHip",
                            "pelvis Hips", "spine Hips > lowerback > Chest > Chest2 > Neck > Head", "1 arm branch(es) LeftCollar",
                            "--map FILE.json", "r_upper_arm", "the file's joints: Hips, lowerback"})
@@ -371,7 +363,7 @@ TEST(SkeletonMap, UnmappableSkeletonSaysWhatItFoundAndHowToGiveTheMap) {
   // A partial map does not help the analysis; the message says which segments are missing.
   BvhSegmentMap given;
   given[static_cast<int>(Segment::Head)] = "Neck";
-  const std::string msg2 = messageOf([&] { mapBvhSkeleton(b, given); });
+  const std::string msg2 = test::errorMessage([&] { mapBvhSkeleton(b, given); });
   EXPECT_NE(msg2.find("the map given covers 1 of 16 segments; still missing: pelvis"), std::string::npos) << msg2;
   // A complete map is taken as it is (here: the right arm's segments on the chest).
   BvhSegmentMap full = families()[2].expected;
@@ -407,19 +399,19 @@ TEST(SkeletonMap, JsonMapFileErrors) {
       {"", "map.json: line 1, column 1: malformed JSON"},
   };
   for (const auto& c : bad) {
-    const std::string msg = messageOf([&] { parseSegmentMapJson(c.first, "map.json"); });
+    const std::string msg = test::errorMessage([&] { parseSegmentMapJson(c.first, "map.json"); });
     EXPECT_NE(msg.find(c.second), std::string::npos) << c.first << "\n" << msg;
   }
-  EXPECT_NE(messageOf([] { readSegmentMapJson("/nonexistent/map.json"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(test::errorMessage([] { readSegmentMapJson("/nonexistent/map.json"); }).find("cannot open"), std::string::npos);
   // Joints that the BVH does not have: named, with a hint for a case slip.
   const BvhMotion b = parse(families()[0].skeleton);
   BvhSegmentMap g;
   g[static_cast<int>(Segment::Head)] = "head";
-  const std::string msg = messageOf([&] { checkSegmentMap(g, b, "map.json"); });
+  const std::string msg = test::errorMessage([&] { checkSegmentMap(g, b, "map.json"); });
   EXPECT_NE(msg.find("map.json: segment head -> \"head\": no such joint in the BVH (did you mean \"Head\"?)"), std::string::npos)
       << msg;
   const Model model = buildHuman(HumanParams{});
   RetargetOptions opt;
   opt.map = &g;
-  EXPECT_NE(messageOf([&] { retargetBvh(b, model, opt); }).find("no such joint"), std::string::npos);
+  EXPECT_NE(test::errorMessage([&] { retargetBvh(b, model, opt); }).find("no such joint"), std::string::npos);
 }

@@ -1,6 +1,7 @@
 #include "tests/util.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace anthrodyn::test {
 
@@ -20,5 +21,14 @@ VecX randomVector(std::mt19937& rng, int n, double scale) {
 }
 
 std::string sourcePath(const std::string& rel) { return std::string(ANTHRODYN_SOURCE_DIR) + "/" + rel; }
+
+std::string errorMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 }  // namespace anthrodyn::test

@@ -1,6 +1,7 @@
 // Shared helpers for the tests.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "core/anthrodyn.hpp"
@@ -13,5 +14,7 @@ double relDiff(const MatX& a, const MatX& b);
 VecX randomVector(std::mt19937& rng, int n, double scale = 1.0);
 /// Path below the source tree.
 std::string sourcePath(const std::string& rel);
+/// The message of the std::invalid_argument f throws, or "(no error)".
+std::string errorMessage(const std::function<void()>& f);
 
 }  // namespace anthrodyn::test
