@@ -201,14 +201,24 @@ export interface MocapLayout {
   v: number; vStride: number;
   /** smoothed accelerations (nv) */
   a: number; aStride: number;
-  /** inverse dynamics (RNEA) per DOF (nv): [0..5] the root wrench (pelvis frame), then joint torques [N m] */
+  /** inverse dynamics (RNEA with the foot forces applied) per DOF (nv): [0..5] the residual left at the root (pelvis frame), then joint torques [N m] (divide by mass() for N m/kg) */
   tau: number; tauStride: number;
-  /** force part of the root residual wrench, world [N] (x, y, z; z up): ~body weight when standing */
+  /** force part of the residual wrench left at the pelvis once the feet carry their share, world [N] (x, y, z; z up): small in support phases */
   rootForce: number; rootForceStride: number;
   /** its moment about the centre of mass, world [N m] */
   rootMoment: number; rootMomentStride: number;
   /** centre of mass, world [m] */
   com: number; comStride: number;
+  /** the whole external force the motion needs, M (a_com - g), world [N]: ~body weight when standing */
+  externalForce: number; externalForceStride: number;
+  /** ground reaction force per foot, world [N]: right (x, y, z), then left (x, y, z) */
+  footForce: number; footForceStride: number;
+  /** centre of pressure per foot on the floor, world [m]: right (x, y, z), left (x, y, z); NaN without vertical load */
+  footCop: number; footCopStride: number;
+  /** vertical free moment per foot [N m]: right, left */
+  footFreeMoment: number; footFreeMomentStride: number;
+  /** contact flag per foot (1 in contact, 0 not): right, left */
+  footContact: number; footContactStride: number;
   /** body poses from q (7 per body: position, quaternion x y z w), as Simulation frame poses */
   poses: number; posesStride: number;
   length: number;
@@ -216,8 +226,9 @@ export interface MocapLayout {
 
 /**
  * A BVH clip run once through the core's motion-capture pipeline (core/mocap/mocap_dynamics.hpp): parse
- * the text, retarget onto ONE human built from `human` (names without the h<k>/ prefix),
- * Savitzky-Golay differentiation, inverse dynamics per frame. Frames the core trims at the
+ * the text, retarget onto ONE human built from `human` (names without the h<k>/ prefix; joints mapped
+ * from the skeleton itself), Savitzky-Golay differentiation, the ground reaction under each foot
+ * (estimated from the kinematics), inverse dynamics per frame with those foot forces applied. Frames the core trims at the
  * ends (a reference pose that jumps away from the clip) are left out: row k is file frame
  * firstFrame() + k. Bad text throws an Error naming the line, e.g.
  * "BVH: line 4: expected a number for OFFSET of joint Hips, found \"x\"".
@@ -241,6 +252,10 @@ export class Mocap {
   unitInferred(): boolean;
   /** our leg length / the BVH's (root path scaling) */
   scale(): number;
+  /** how the segment map was found from the skeleton (legs, spine, arms) */
+  mapSummary(): string;
+  /** world height of the floor under the feet [m] (estimated from the soles) */
+  floorHeight(): number;
   /** [kg] */
   mass(): number;
   /** m |g| [N] */

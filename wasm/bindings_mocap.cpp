@@ -17,7 +17,8 @@ namespace anthrodyn::wasm {
 namespace {
 
 /// A BVH clip run once through the core's pipeline (core/mocap/mocap_dynamics.hpp: parse -> retarget onto
-/// one human built from the given parameters -> Savitzky-Golay -> RNEA per frame). The
+/// one human built from the given parameters -> Savitzky-Golay -> ground reactions under the feet -> RNEA
+/// per frame with the foot forces applied). The
 /// results live in ONE row-major buffer on the heap (layout(): offsets in doubles of each
 /// block; block `name` holds frameCount() rows of `layout().<name>Stride` values), read
 /// through data() (a view, no copy) or HEAPF64 at dataPointer().
@@ -41,6 +42,10 @@ class WasmMocap {
   std::string unit() const { return bvhUnitName(r_.retarget.unit); }
   bool unitInferred() const { return r_.retarget.unit_inferred; }
   double scale() const { return r_.retarget.scale; }
+  /// How the segment map was found (the skeleton's legs, spine and arms).
+  std::string mapSummary() const { return r_.retarget.map_summary; }
+  /// World height of the floor the feet stand on [m] (estimated from the soles).
+  double floorHeight() const { return r_.feet.floor_z; }
   double mass() const { return model_.totalMass(); }
   /// m |g| [N]: the root residual force divided by this is ~1 when standing.
   double bodyWeight() const { return model_.totalMass() * model_.gravity.norm(); }
@@ -76,6 +81,16 @@ class WasmMocap {
     o.set("rootMomentStride", 3);
     o.set("com", L_.com);
     o.set("comStride", 3);
+    o.set("externalForce", L_.external_force);
+    o.set("externalForceStride", 3);
+    o.set("footForce", L_.foot_force);
+    o.set("footForceStride", 6);
+    o.set("footCop", L_.foot_cop);
+    o.set("footCopStride", 6);
+    o.set("footFreeMoment", L_.foot_moment);
+    o.set("footFreeMomentStride", 2);
+    o.set("footContact", L_.foot_contact);
+    o.set("footContactStride", 2);
     o.set("poses", L_.poses);
     o.set("posesStride", 7 * model_.nbodies());
     o.set("length", static_cast<int>(buf_.size()));
@@ -84,12 +99,13 @@ class WasmMocap {
 
  private:
   struct Layout {
-    int q = 0, v = 0, a = 0, tau = 0, root_force = 0, root_moment = 0, com = 0, poses = 0;
+    int q = 0, v = 0, a = 0, tau = 0, root_force = 0, root_moment = 0, com = 0, external_force = 0, foot_force = 0,
+        foot_cop = 0, foot_moment = 0, foot_contact = 0, poses = 0;
   };
 
   void run(const std::string& text, const val& params, const std::string& unit, const std::string& source) {
     params_ = paramsFromJs(params).over(HumanParams());
-    MocapOptions opt;
+    MocapOptions opt = mocapOptionsFor(params_);
     opt.retarget.unit = bvhUnitFromName(unit.empty() ? "auto" : unit);
     std::istringstream in(text);
     const BvhMotion motion = parseBvh(in, source);
@@ -106,7 +122,12 @@ class WasmMocap {
     L_.root_force = L_.tau + n_ * nv;
     L_.root_moment = L_.root_force + 3 * n_;
     L_.com = L_.root_moment + 3 * n_;
-    L_.poses = L_.com + 3 * n_;
+    L_.external_force = L_.com + 3 * n_;
+    L_.foot_force = L_.external_force + 3 * n_;
+    L_.foot_cop = L_.foot_force + 6 * n_;
+    L_.foot_moment = L_.foot_cop + 6 * n_;
+    L_.foot_contact = L_.foot_moment + 2 * n_;
+    L_.poses = L_.foot_contact + 2 * n_;
     buf_.assign(static_cast<size_t>(L_.poses + n_ * 7 * nb), 0.0);
     double* B = buf_.data();
     Data data(model_);
@@ -121,6 +142,15 @@ class WasmMocap {
         B[L_.root_force + 3 * k + c] = r_.root_force_world(k, c);
         B[L_.root_moment + 3 * k + c] = r_.root_moment_com(k, c);
         B[L_.com + 3 * k + c] = r_.com(k, c);
+        B[L_.external_force + 3 * k + c] = r_.external_force_world(k, c);
+      }
+      for (int f = 0; f < 2; ++f) {  // per foot: right, then left
+        for (int c = 0; c < 3; ++c) {
+          B[L_.foot_force + 6 * k + 3 * f + c] = r_.feet.force[f](k, c);
+          B[L_.foot_cop + 6 * k + 3 * f + c] = r_.feet.cop[f](k, c);
+        }
+        B[L_.foot_moment + 2 * k + f] = r_.feet.free_moment[f][k];
+        B[L_.foot_contact + 2 * k + f] = r_.feet.contact[f][k];
       }
       // body poses (as Simulator::bodyPoses): forward kinematics at the frame's q
       const VecX q = r_.q.row(k).transpose();
@@ -158,6 +188,8 @@ EMSCRIPTEN_BINDINGS(anthrodyn_mocap) {
       .function("unit", &WasmMocap::unit)
       .function("unitInferred", &WasmMocap::unitInferred)
       .function("scale", &WasmMocap::scale)
+      .function("mapSummary", &WasmMocap::mapSummary)
+      .function("floorHeight", &WasmMocap::floorHeight)
       .function("mass", &WasmMocap::mass)
       .function("bodyWeight", &WasmMocap::bodyWeight)
       .function("human", &WasmMocap::human)

@@ -1,12 +1,17 @@
 // Motion-capture mode: a BVH clip (file input) run once through the module's Mocap binding
-// (retarget onto one human with the selected human's parameters, smoothing, inverse
-// dynamics), then played back on one human at the clip's frame rate, looping, with plots of
-// the chosen DOF's torque and the root residual force over the whole clip and a playhead.
-// The simulator is paused, untouched, while this mode is on; leaving it shows the
+// (retarget onto one human with the selected human's parameters, smoothing, ground reactions
+// under the feet, inverse dynamics), then played back on one human at the clip's frame rate,
+// looping: the floor the feet stand on, each foot's ground reaction as an arrow from its
+// centre of pressure, and plots over the whole clip with a playhead of the chosen DOF's
+// torque per kg of body mass and of the feet's vertical forces (with what is left at the
+// pelvis). The simulator is paused, untouched, while this mode is on; leaving it shows the
 // simulation again.
+import * as THREE from 'three';
 import uPlot from 'uplot';
 
 const REDRAW_MS = 100; // playhead redraw interval
+const ARROW_M_PER_BW = 0.8; // foot force arrows: metres per body weight
+const FOOT_COLORS = [0xffa94d, 0x63e6be]; // right, left
 
 /// A chart of the whole clip with a vertical playhead at `getTime()`.
 function clipChart(el, title, series, getTime) {
@@ -81,6 +86,22 @@ export class MocapMode {
     this.box.hidden = true;
     container.appendChild(this.box);
     this.charts = null;
+
+    // The floor and the foot force arrows, in the viewer's z-up core frame, shown in this mode only.
+    this.overlay = new THREE.Group();
+    this.overlay.visible = false;
+    this.floor = new THREE.Mesh(
+      new THREE.PlaneGeometry(40, 40),
+      new THREE.MeshBasicMaterial({ color: 0x8aa0b8, transparent: true, opacity: 0.16, side: THREE.DoubleSide, depthWrite: false }),
+    );
+    this.overlay.add(this.floor);
+    this.arrows = FOOT_COLORS.map((c) => {
+      const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, c, 0.1, 0.06);
+      a.visible = false;
+      this.overlay.add(a);
+      return a;
+    });
+    app.viewer.core.add(this.overlay);
   }
 
   chooseFile() {
@@ -108,6 +129,9 @@ export class MocapMode {
         unitInferred: mc.unitInferred(),
         scale: mc.scale(),
         weight: mc.bodyWeight(),
+        mass: mc.mass(),
+        floor: mc.floorHeight(),
+        mapSummary: mc.mapSummary(),
         interior: [mc.interiorBegin(), mc.interiorEnd()],
         layout: L,
         data: mc.data().slice(), // one bulk copy: immune to heap growth
@@ -145,6 +169,9 @@ export class MocapMode {
       this.app.viewer.setHighlights(-1, new Set());
       this.app.viewer.frameAll(this.poses(this.frame));
     }
+    this.floor.position.set(0, 0, this.clip.floor);
+    this.overlay.visible = true;
+    this.updateArrows();
     this.settings.active = true;
     this.ensureCharts();
     this.box.hidden = false;
@@ -160,6 +187,7 @@ export class MocapMode {
     this.playing = false;
     this.settings.active = false;
     this.box.hidden = true;
+    this.overlay.visible = false;
     this.app.plots.setVisible(true);
     this.app.viewer.setModel(this.app.bridge.model);
     this.app.updateHighlights();
@@ -203,13 +231,41 @@ export class MocapMode {
       this.t = (this.t + wall) % T;
       this.frame = Math.min(c.N - 1, Math.floor(this.t / c.dt));
     }
+    this.updateArrows();
     const now = performance.now();
     if (this.charts && now - this.lastDraw > REDRAW_MS) {
       this.lastDraw = now;
       this.charts.torque.plot.redraw(false, false);
-      this.charts.residual.plot.redraw(false, false);
+      this.charts.feet.plot.redraw(false, false);
     }
     return this.poses(this.frame);
+  }
+
+  /// Foot f's ground reaction at row k: {contact, force [3], cop [3]} (views into the clip).
+  foot(k, f) {
+    const c = this.clip, L = c.layout, d = c.data;
+    return {
+      contact: d[L.footContact + 2 * k + f] > 0.5,
+      force: d.subarray(L.footForce + 6 * k + 3 * f, L.footForce + 6 * k + 3 * f + 3),
+      cop: d.subarray(L.footCop + 6 * k + 3 * f, L.footCop + 6 * k + 3 * f + 3),
+    };
+  }
+
+  /// The arrows of the current frame: from each loaded foot's centre of pressure along its
+  /// force, ARROW_M_PER_BW metres per body weight.
+  updateArrows() {
+    const c = this.clip;
+    if (!c) return;
+    for (let f = 0; f < 2; ++f) {
+      const a = this.arrows[f], g = this.foot(this.frame, f);
+      const n = Math.hypot(g.force[0], g.force[1], g.force[2]);
+      const ok = g.contact && n > 1e-3 * c.weight && g.cop.every(Number.isFinite);
+      a.visible = ok;
+      if (!ok) continue;
+      a.position.set(g.cop[0], g.cop[1], g.cop[2]);
+      a.setDirection(new THREE.Vector3(g.force[0] / n, g.force[1] / n, g.force[2] / n));
+      a.setLength(Math.max(0.05, ARROW_M_PER_BW * n / c.weight), 0.1, 0.06);
+    }
   }
 
   ensureCharts() {
@@ -222,11 +278,11 @@ export class MocapMode {
     };
     const now = () => (this.clip ? (this.clip.firstFrame + this.frame) * this.clip.dt : NaN);
     this.charts = {
-      torque: clipChart(mk(), 'torque', [{ label: 'torque [N m]', stroke: '#e599f7', width: 1.5 }], now),
-      residual: clipChart(mk(), 'root residual force / body weight (world)', [
-        { label: 'Fx/W', stroke: '#ff6b6b' },
-        { label: 'Fy/W', stroke: '#69db7c' },
-        { label: 'Fz/W', stroke: '#4dabf7', width: 1.5 },
+      torque: clipChart(mk(), 'torque', [{ label: 'torque [N m/kg]', stroke: '#e599f7', width: 1.5 }], now),
+      feet: clipChart(mk(), 'vertical ground reaction / body weight', [
+        { label: 'r foot', stroke: '#ffa94d', width: 1.5 },
+        { label: 'l foot', stroke: '#63e6be', width: 1.5 },
+        { label: '|residual| at pelvis', stroke: '#ff6b6b' },
       ], now),
     };
   }
@@ -236,38 +292,58 @@ export class MocapMode {
     this.ensureCharts();
     const c = this.clip, L = c.layout;
     const d = this.dofIndex();
-    const t = [], tau = [], fx = [], fy = [], fz = [];
+    const t = [], tau = [], fr = [], fl = [], res = [];
     for (let k = 0; k < c.N; ++k) {
       t.push((c.firstFrame + k) * c.dt);
-      tau.push(d >= 0 ? c.data[L.tau + k * L.tauStride + d] : null);
-      fx.push(c.data[L.rootForce + 3 * k] / c.weight);
-      fy.push(c.data[L.rootForce + 3 * k + 1] / c.weight);
-      fz.push(c.data[L.rootForce + 3 * k + 2] / c.weight);
+      tau.push(d >= 0 ? c.data[L.tau + k * L.tauStride + d] / c.mass : null);
+      fr.push(c.data[L.footForce + 6 * k + 2] / c.weight);
+      fl.push(c.data[L.footForce + 6 * k + 5] / c.weight);
+      const o = L.rootForce + 3 * k;
+      res.push(Math.hypot(c.data[o], c.data[o + 1], c.data[o + 2]) / c.weight);
     }
-    const T = this.charts.torque, R = this.charts.residual;
+    const T = this.charts.torque, F = this.charts.feet;
     T.data = [t, tau];
-    R.data = [t, fx, fy, fz];
+    F.data = [t, fr, fl, res];
     T.plot.setData(T.data);
-    R.plot.setData(R.data);
+    F.plot.setData(F.data);
     const title = T.plot.root.querySelector('.u-title');
-    if (title) title.textContent = `torque: ${this.settings.dof} [N m]`;
+    if (title) title.textContent = `torque: ${this.settings.dof} [N m/kg]`;
   }
 
-  /// Mean Fz / body weight over the interior rows (centred smoothing windows).
-  meanVerticalResidual() {
+  /// Mean over the interior rows (centred smoothing windows) of a per-row value.
+  interiorMean(f) {
     const c = this.clip;
     if (!c) return NaN;
     let s = 0, n = 0;
-    for (let k = c.interior[0]; k < c.interior[1]; ++k, ++n) s += c.data[c.layout.rootForce + 3 * k + 2];
-    return n ? s / n / c.weight : NaN;
+    for (let k = c.interior[0]; k < c.interior[1]; ++k, ++n) s += f(k);
+    return n ? s / n : NaN;
+  }
+
+  /// Mean vertical external force / body weight (the whole body; ~1 on a walk).
+  meanVerticalForce() {
+    return this.interiorMean((k) => this.clip.data[this.clip.layout.externalForce + 3 * k + 2]) / this.clip.weight;
+  }
+
+  /// RMS of the residual force left at the pelvis / body weight.
+  residualRms() {
+    const c = this.clip;
+    return Math.sqrt(this.interiorMean((k) => {
+      const o = c.layout.rootForce + 3 * k;
+      return c.data[o] ** 2 + c.data[o + 1] ** 2 + c.data[o + 2] ** 2;
+    })) / c.weight;
   }
 
   hud() {
     const c = this.clip;
+    const feet = [0, 1].map((f) => {
+      const g = this.foot(this.frame, f);
+      return `${f ? 'l' : 'r'} ${g.contact ? (g.force[2] / c.weight).toFixed(2) + ' W' : 'off'}`;
+    }).join(', ');
     return `mocap ${c.name}: frame ${c.firstFrame + this.frame + 1}/${c.fileFrames} (${c.N} used)   ` +
       `t = ${((c.firstFrame + this.frame) * c.dt).toFixed(3)} s   ${(1 / c.dt).toFixed(0)} Hz   ${this.playing ? 'playing' : 'paused'}\n` +
       `unit ${c.unit}${c.unitInferred ? ' (inferred)' : ''}, scale ${c.scale.toFixed(3)}; body weight ${c.weight.toFixed(0)} N; ` +
-      `mean root Fz/W ${this.meanVerticalResidual().toFixed(3)} (interior frames)`;
+      `feet: ${feet} (arrows ${ARROW_M_PER_BW} m per body weight); residual at the pelvis RMS ` +
+      `${this.residualRms().toFixed(3)} W (interior frames)`;
   }
 
   /// State for the test hook.
@@ -282,8 +358,13 @@ export class MocapMode {
       fileFrames: this.clip ? this.clip.fileFrames : 0,
       dof: this.settings.dof,
       torquePoints: this.charts ? finite(this.charts.torque.plot.data[1]) : 0,
-      residualPoints: this.charts ? finite(this.charts.residual.plot.data[3]) : 0,
-      meanFz: this.meanVerticalResidual(),
+      footPoints: this.charts ? finite(this.charts.feet.plot.data[1]) : 0,
+      residualPoints: this.charts ? finite(this.charts.feet.plot.data[3]) : 0,
+      meanFz: this.clip ? this.meanVerticalForce() : NaN,
+      residualRms: this.clip ? this.residualRms() : NaN,
+      arrows: this.arrows.filter((a) => a.visible).length,
+      overlay: this.overlay.visible,
+      floor: this.clip ? this.clip.floor : NaN,
     };
   }
 }

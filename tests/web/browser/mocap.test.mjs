@@ -1,5 +1,6 @@
-// Motion-capture mode in the app: load a BVH through the file input, play it on the human,
-// plot a chosen DOF's torque and the root residual; leave the mode back to the simulator.
+// Motion-capture mode in the app: load a BVH through the file input, play it on the human
+// over the floor with the feet's ground reactions as arrows, plot a chosen DOF's torque per kg
+// and the feet's vertical forces; leave the mode back to the simulator.
 // No timing assertions: every wait is for a state.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -24,8 +25,15 @@ test('load the CMU walk: it plays (frame index advances), torque and residual pl
   assert.equal(s0.fileFrames, 344);
   assert.equal(s0.frames, 343); // the leading reference frame is trimmed by the core
   assert.equal(s0.torquePoints, s0.frames);
+  assert.equal(s0.footPoints, s0.frames);
   assert.equal(s0.residualPoints, s0.frames);
   assert.ok(Math.abs(s0.meanFz - 1) < 0.2, `mean Fz/W ${s0.meanFz}`);
+  assert.ok(s0.residualRms < 0.05, `residual at the pelvis RMS ${s0.residualRms} W`);
+  assert.equal(s0.overlay, true); // the floor and the arrows are shown
+  // a walk always has a foot down: at least one arrow, in every frame we look at
+  await until(page, () => window.anthrodyn.mocap().arrows >= 1);
+  assert.match(await page.locator('#mocap-plots .u-title').first().textContent(), /N m\/kg/);
+  assert.match(await page.locator('#mocap-plots .u-title').nth(1).textContent(), /vertical ground reaction/);
   // the frame index moves on, twice (looping playback, so "changes" rather than "grows")
   const f0 = s0.frame;
   await until(page, (f) => window.anthrodyn.mocap().frame !== f, f0);
@@ -56,6 +64,7 @@ test('load the CMU walk: it plays (frame index advances), torque and residual pl
   await page.locator('.lil-gui .controller').filter({ hasText: 'mocap mode' }).locator('input').uncheck();
   await until(page, () => !window.anthrodyn.mocap().active);
   assert.equal(await page.locator('#mocap-plots').isHidden(), true);
+  assert.equal((await mocap(page)).overlay, false);
   await page.keyboard.press('Space');
   await until(page, () => window.anthrodyn.time() > 0.05);
   await until(page, () => /DOF 39\/39/.test(document.getElementById('hud').textContent));

@@ -1,5 +1,6 @@
-// The module's motion-capture binding (Mocap): BVH text in, per-frame q, torques and root
-// residual out through one buffer; malformed text throws an Error naming the line.
+// The module's motion-capture binding (Mocap): BVH text in, per-frame q, torques, foot ground
+// reactions and the residual left at the pelvis out through one buffer; malformed text throws
+// an Error naming the line.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -38,7 +39,7 @@ test('CMU walk: 344 file frames at 120 Hz, the leading reference frame trimmed',
   mc.delete();
 });
 
-test('one buffer: blocks as the layout says, all finite; view and pointer agree', () => {
+test('one buffer: blocks as the layout says, all finite (but unloaded feet\'s CoP); view and pointer agree', () => {
   const mc = new M.Mocap(walk, {}, 'auto');
   const N = mc.frameCount(), nq = mc.nq(), nv = mc.nv(), nb = mc.nbodies();
   const L = mc.layout();
@@ -51,7 +52,10 @@ test('one buffer: blocks as the layout says, all finite; view and pointer agree'
   assert.equal(d.length, L.length);
   const viaHeap = new Float64Array(M.HEAPF64.buffer, mc.dataPointer(), mc.dataLength());
   assert.equal(viaHeap[L.tau + 5 * nv + 20], d[L.tau + 5 * nv + 20]);
-  assert.ok(d.every(Number.isFinite), 'non-finite value in the results');
+  // all finite but the centres of pressure of unloaded feet (NaN by design: checked below)
+  const copEnd = L.footCop + N * L.footCopStride;
+  assert.ok(d.every((x, i) => Number.isFinite(x) || (i >= L.footCop && i < copEnd && Number.isNaN(x))),
+    'non-finite value in the results');
   // joint torques are not all zero, and the peak is of human size
   let peak = 0;
   for (let k = mc.interiorBegin(); k < mc.interiorEnd(); ++k)
@@ -74,20 +78,64 @@ test('one buffer: blocks as the layout says, all finite; view and pointer agree'
   mc.delete();
 });
 
-test('walking: mean vertical root force within 20% of body weight over interior frames', () => {
+test('walking: mean vertical external force within 20% of body weight over interior frames', () => {
   const mc = new M.Mocap(walk, { mass: 60, height: 1.65, sex: 'female' });
   const d = mc.data();
   const L = mc.layout();
   let sum = 0, n = 0, sumX = 0;
   for (let k = mc.interiorBegin(); k < mc.interiorEnd(); ++k) {
-    sum += d[L.rootForce + 3 * k + 2];
-    sumX += Math.abs(d[L.rootForce + 3 * k]);
+    sum += d[L.externalForce + 3 * k + 2];
+    sumX += Math.abs(d[L.externalForce + 3 * k]);
     ++n;
   }
   const ratio = sum / n / mc.bodyWeight();
   assert.ok(Math.abs(ratio - 1) < 0.2, `mean Fz / body weight = ${ratio}`);
   assert.ok(sumX / n < 0.5 * mc.bodyWeight(), 'horizontal residual is a fraction of body weight');
   assert.equal(mc.human().mass, 60);
+  mc.delete();
+});
+
+test('feet carry the walk: contact flags, foot forces summing with the pelvis residual to the external force', () => {
+  const mc = new M.Mocap(walk, { sex: 'male', height: 1.75, mass: 70 });
+  const d = mc.data(), L = mc.layout(), W = mc.bodyWeight();
+  assert.equal(L.footForceStride, 6);
+  assert.equal(L.footCopStride, 6);
+  assert.equal(L.footContactStride, 2);
+  assert.equal(L.footFreeMomentStride, 2);
+  assert.equal(L.externalForceStride, 3);
+  assert.ok(Number.isFinite(mc.floorHeight()) && Math.abs(mc.floorHeight()) < 0.1, `floor ${mc.floorHeight()}`);
+  assert.match(mc.mapSummary(), /^from the skeleton: pelvis Hips/);
+  let res2 = 0, n = 0, none = 0, both = 0;
+  for (let k = mc.interiorBegin(); k < mc.interiorEnd(); ++k, ++n) {
+    let c = 0;
+    for (let f = 0; f < 2; ++f) {
+      const contact = d[L.footContact + 2 * k + f];
+      assert.ok(contact === 0 || contact === 1);
+      c += contact;
+      const fz = d[L.footForce + 6 * k + 3 * f + 2];
+      if (!contact) assert.equal(fz, 0);
+      else assert.ok(fz >= 0);
+      const cop = d[L.footCop + 6 * k + 3 * f];
+      assert.equal(Number.isNaN(cop), !(fz > 1e-9), `frame ${k}: CoP ${cop} with Fz ${fz}`);
+    }
+    none += c === 0;
+    both += c === 2;
+    // external = feet + what is left at the pelvis, component by component
+    for (let a = 0; a < 3; ++a) {
+      const feet = d[L.footForce + 6 * k + a] + d[L.footForce + 6 * k + 3 + a];
+      assert.ok(Math.abs(d[L.externalForce + 3 * k + a] - feet - d[L.rootForce + 3 * k + a]) < 1e-6 * W);
+    }
+    res2 += d[L.rootForce + 3 * k] ** 2 + d[L.rootForce + 3 * k + 1] ** 2 + d[L.rootForce + 3 * k + 2] ** 2;
+  }
+  assert.equal(none, 0, 'a walk has a foot down in every frame');
+  assert.ok(both > 0.1 * n && both < 0.5 * n, `double support in ${both} of ${n} frames`);
+  const rms = Math.sqrt(res2 / n) / W;
+  assert.ok(rms < 0.05, `residual at the pelvis RMS ${rms} W`);
+  // torques per kg: the ankle's plantarflexion peak is of human size
+  const ankle = mc.dofNames().indexOf('r_ankle_dorsiflexion');
+  let peak = 0;
+  for (let k = mc.interiorBegin(); k < mc.interiorEnd(); ++k) peak = Math.max(peak, -d[L.tau + k * L.tauStride + ankle] / mc.mass());
+  assert.ok(peak > 1 && peak < 2.5, `ankle plantarflexion peak ${peak} N m/kg`);
   mc.delete();
 });
 
