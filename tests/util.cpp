@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 
 namespace anthrodyn::test {
 
@@ -30,5 +31,14 @@ std::vector<char> randomSubset(std::mt19937& rng, int n, int m) {
 }
 
 std::string sourcePath(const std::string& rel) { return std::string(ANTHRODYN_SOURCE_DIR) + "/" + rel; }
+
+std::string errorMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 }  // namespace anthrodyn::test

@@ -1,6 +1,7 @@
 // Shared helpers for the tests.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -16,5 +17,7 @@ VecX randomVector(std::mt19937& rng, int n, double scale = 1.0);
 std::vector<char> randomSubset(std::mt19937& rng, int n, int m);
 /// Path below the source tree.
 std::string sourcePath(const std::string& rel);
+/// The message of the std::invalid_argument f throws, or "(no error)".
+std::string errorMessage(const std::function<void()>& f);
 
 }  // namespace anthrodyn::test
