@@ -129,6 +129,9 @@ export class Simulation {
   bodyNq(): number[];
   bodyMasses(): number[];
   visuals(): Visual[];
+  /** The scene model as the core's JSON model file ("anthrodyn-model" v1, docs/model-format.md):
+   *  placements, inertias, joint axes, limits; numbers exact (shortest round-trip form). */
+  modelJson(): string;
   dofIndex(name: string): number;
 
   // ---- state (copies)
@@ -162,6 +165,8 @@ export class Simulation {
   controlMode(dof: Dof): ControlMode;
   controlTarget(dof: Dof): number;
   controlModes(): ControlMode[];
+  /** controlTarget() of every DOF, in one call (a copy). */
+  controlTargets(): Float64Array;
   lock(dof: Dof): void;
   unlock(dof: Dof): void;
   isLocked(dof: Dof): boolean;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/algorithms/forward_dynamics.hpp"
+#include "core/io/model_io.hpp"
 #include "core/sim/scenarios.hpp"
 #include "core/sim/scene.hpp"
 #include "wasm/convert.hpp"
@@ -144,6 +145,8 @@ class WasmSimulation {
     return toArray(m);
   }
   val visuals() const { return wasm::visuals(model()); }
+  /// The scene model as the core's JSON model file (core/io/model_io.hpp, docs/model-format.md).
+  std::string modelJson() const { return guarded([&] { return writeModelJson(model()); }); }
   int dofIndex(const std::string& name) const { return guarded([&] { return sim().dofIndex(name); }); }
 
   // ---- state ---------------------------------------------------------------------------
@@ -206,6 +209,14 @@ class WasmSimulation {
     val a = val::array();
     for (int d = 0; d < model().nv; ++d) a.set(d, std::string(controlModeName(sim().controlMode(d))));
     return a;
+  }
+  /// Every DOF's controlTarget in one Float64Array (a copy).
+  val controlTargets() const {
+    return guarded([&] {
+      VecX t(model().nv);
+      for (int d = 0; d < model().nv; ++d) t[d] = sim().controlTarget(d);
+      return toFloat64Array(t.data(), model().nv);
+    });
   }
   int activeDofs() const { return sim().activeDofs(); }
   int prescribedDofs() const { return sim().prescribedDofs(); }
@@ -394,6 +405,7 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("bodyNq", &WasmSimulation::bodyNq)
       .function("bodyMasses", &WasmSimulation::bodyMasses)
       .function("visuals", &WasmSimulation::visuals)
+      .function("modelJson", &WasmSimulation::modelJson)
       .function("dofIndex", &WasmSimulation::dofIndex)
       .function("time", &WasmSimulation::time)
       .function("q", &WasmSimulation::q)
@@ -417,6 +429,7 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("controlMode", &WasmSimulation::controlMode)
       .function("controlTarget", &WasmSimulation::controlTarget)
       .function("controlModes", &WasmSimulation::controlModes)
+      .function("controlTargets", &WasmSimulation::controlTargets)
       .function("lock", &WasmSimulation::lock)
       .function("unlock", &WasmSimulation::unlock)
       .function("isLocked", &WasmSimulation::isLocked)

@@ -12,7 +12,7 @@ export function buildControls(app) {
   const playCtl = simF.add({ toggle: () => app.togglePlay() }, 'toggle').name('play / pause (Space)');
   simF.add({ step: () => app.singleStep() }, 'step').name('single step');
   simF.add({ reset: () => app.reset() }, 'reset').name('reset (Backspace)');
-  simF.add(s, 'speed', 0.05, 4, 0.05).name('speed (× real time)');
+  simF.add(s, 'speed', 0.05, 4, 0.05).name('speed (× real time)').onChange((v) => app.setSpeed(Number(v)));
   simF.add(s, 'dt', [0.0005, 0.001, 0.002, 0.004, 0.008]).name('dt [s]').onChange((v) => app.apply('dt', Number(v)));
   simF.add(s, 'integrator', ['rk4', 'euler']).onChange((v) => app.apply('integrator', v));
   simF.add(s, 'algorithm', ['aba', 'lagrange']).onChange((v) => app.apply('algorithm', v));

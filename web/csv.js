@@ -1,4 +1,4 @@
-// Records the run (one row per rendered frame while playing) and exports it as CSV.
+// Records the run (one row per drawn frame while playing) and exports it as CSV.
 //
 // Header (documented in docs/web.md):
 //   time,kinetic,potential,energy,h_ang_x,h_ang_y,h_ang_z,h_lin_x,h_lin_y,h_lin_z,
@@ -30,6 +30,8 @@ export function qLabels(model) {
   return labels;
 }
 
+/// The rows live in a ring of preallocated Float64Arrays: once it is full the oldest row's
+/// array is overwritten, so recording allocates nothing in steady state.
 export class Recorder {
   constructor() {
     this.reset(null);
@@ -37,8 +39,11 @@ export class Recorder {
 
   reset(model) {
     this.model = model;
-    this.rows = [];
-    this.values = 0;
+    this.rowLength = model ? 16 + model.nq + 2 * model.nv : 16;
+    this.capacity = Math.max(1, Math.floor(MAX_VALUES / this.rowLength));
+    this.ring = [];
+    this.head = 0; // index in ring of the oldest row
+    this.count = 0;
     this.header = model
       ? [
           ...CSV_FIXED_HEADER,
@@ -49,24 +54,40 @@ export class Recorder {
       : CSV_FIXED_HEADER.slice();
   }
 
+  /// One row from a frame (a Frame of bridge.js: view + offsets `at`).
   record(frame) {
-    const f = frame;
-    const row = new Float64Array(16 + f.q.length + 2 * f.v.length);
-    row[0] = f.time; row[1] = f.kinetic; row[2] = f.potential; row[3] = f.energy;
-    row.set(f.momentum, 4);
-    row.set(f.angularMomentumCom, 10);
-    row.set(f.com, 13);
-    row.set(f.q, 16);
-    row.set(f.v, 16 + f.q.length);
-    row.set(f.tau, 16 + f.q.length + f.v.length);
-    this.rows.push(row);
-    this.values += row.length;
-    while (this.values > MAX_VALUES && this.rows.length > 1) this.values -= this.rows.shift().length;
+    let k;
+    if (this.count < this.capacity) {
+      k = (this.head + this.count++) % this.capacity;
+      if (!this.ring[k]) this.ring[k] = new Float64Array(this.rowLength);
+    } else {
+      k = this.head; // full: overwrite the oldest
+      this.head = (this.head + 1) % this.capacity;
+    }
+    const row = this.ring[k], f = frame.view, at = frame.at, nq = this.model.nq, nv = this.model.nv;
+    row[0] = f[at.time]; row[1] = f[at.kinetic]; row[2] = f[at.potential]; row[3] = f[at.energy];
+    for (let i = 0; i < 6; ++i) row[4 + i] = f[at.momentum + i];
+    for (let i = 0; i < 3; ++i) {
+      row[10 + i] = f[at.angularMomentumCom + i];
+      row[13 + i] = f[at.com + i];
+    }
+    for (let i = 0; i < nq; ++i) row[16 + i] = f[at.q + i];
+    for (let i = 0; i < nv; ++i) {
+      row[16 + nq + i] = f[at.v + i];
+      row[16 + nq + nv + i] = f[at.tau + i];
+    }
+  }
+
+  /// The recorded rows, oldest first.
+  rows() {
+    const out = [];
+    for (let i = 0; i < this.count; ++i) out.push(this.ring[(this.head + i) % this.capacity]);
+    return out;
   }
 
   toCsv() {
     const lines = [this.header.join(',')];
-    for (const r of this.rows) lines.push(Array.from(r, (x) => (Number.isFinite(x) ? x.toPrecision(12) : '')).join(','));
+    for (const r of this.rows()) lines.push(Array.from(r, (x) => (Number.isFinite(x) ? x.toPrecision(12) : '')).join(','));
     return lines.join('\n') + '\n';
   }
 

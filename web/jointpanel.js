@@ -2,8 +2,10 @@
 // then per DOF a control mode and a slider for the mode's target. In angle mode the slider
 // spans the joint's range-of-motion limits. Moving the slider of a free or locked DOF
 // switches it to angle mode (torque mode for DOFs without an angle: the free root).
-
-export const MODES = ['free', 'torque', 'locked', 'angle', 'velocity', 'acceleration'];
+//
+// Modes and targets come from the page's mirror of the physics worker (bridge.js); a change
+// shows at once and springs back if the worker refuses it.
+import { MODES } from './protocol.js';
 
 const RANGES = {
   torque: [-150, 150],
@@ -12,7 +14,7 @@ const RANGES = {
 };
 
 export class JointPanel {
-  /// app: { bridge, setControl(dof, mode, target), onSelectBody(body), fail(err) }
+  /// app: { bridge, setControl(dof, mode, target) -> Promise<ok>, dofValue(dof), onSelectBody(body) }
   constructor(container, app) {
     this.app = app;
     this.el = document.createElement('div');
@@ -48,7 +50,7 @@ export class JointPanel {
   /// Show the DOFs of the joint of body b.
   setBody(b) {
     const m = this.app.bridge.model;
-    const sim = this.app.bridge.sim;
+    const mirror = this.app.bridge;
     if (m.bodyHuman[b] !== this.human) this.setHuman(m.bodyHuman[b]);
     this.body = b;
     this.select.value = String(b);
@@ -68,27 +70,25 @@ export class JointPanel {
         <span class="dof-target"></span><span class="dof-value"></span>`;
       const mode = row.querySelector('.dof-mode');
       const slider = row.querySelector('.dof-slider');
-      mode.value = sim.controlMode(d);
+      mode.value = mirror.controlMode(d);
       mode.addEventListener('change', () => {
         const k = mode.value;
-        const f = this.app.bridge.frame();
-        const target = k === 'angle' ? this.app.bridge.dofValue(f, d) : 0;
-        if (this.app.setControl(d, k, target)) this.syncRow(d, row);
-        else mode.value = sim.controlMode(d);
+        const target = k === 'angle' ? this.app.dofValue(d) : 0;
+        this.app.setControl(d, k, target).then(() => this.syncRow(d, row)); // refused: back to the mode in force
       });
       slider.addEventListener('input', () => {
-        let k = sim.controlMode(d);
+        let k = mode.value; // (the mode shown: a change still on its way counts)
         if (k === 'free' || k === 'locked') {
           k = hasAngle ? 'angle' : 'torque';
           this.configureSlider(d, slider, k);
         }
-        if (this.app.setControl(d, k, Number(slider.value))) {
-          mode.value = k;
-          row.querySelector('.dof-target').textContent = `→ ${Number(slider.value).toFixed(2)}`;
-        }
+        const target = Number(slider.value);
+        mode.value = k;
+        row.querySelector('.dof-target').textContent = `→ ${target.toFixed(2)}`;
+        this.app.setControl(d, k, target).then((ok) => { if (!ok) this.syncRow(d, row); });
       });
       this.rows.appendChild(row);
-      this.rowEls.push({ d, row });
+      this.rowEls.push({ d, row, value: row.querySelector('.dof-value') });
       this.syncRow(d, row);
     }
   }
@@ -109,28 +109,28 @@ export class JointPanel {
   }
 
   syncRow(d, row) {
-    const sim = this.app.bridge.sim;
-    const mode = sim.controlMode(d);
+    const mirror = this.app.bridge;
+    const mode = mirror.controlMode(d);
     const slider = row.querySelector('.dof-slider');
     this.configureSlider(d, slider, mode);
-    const f = this.app.bridge.frame();
-    const value = this.app.bridge.dofValue(f, d);
-    slider.value = String(mode === 'free' || mode === 'locked' ? (Number.isFinite(value) ? value : 0) : sim.controlTarget(d));
+    const value = this.app.dofValue(d);
+    slider.value = String(mode === 'free' || mode === 'locked' ? (Number.isFinite(value) ? value : 0) : mirror.controlTarget(d));
     row.classList.toggle('locked', mode === 'locked');
     row.querySelector('.dof-mode').value = mode;
-    row.querySelector('.dof-target').textContent = mode === 'free' || mode === 'locked' ? '' : `→ ${sim.controlTarget(d).toFixed(2)}`;
+    row.querySelector('.dof-target').textContent = mode === 'free' || mode === 'locked' ? '' : `→ ${mirror.controlTarget(d).toFixed(2)}`;
   }
 
-  /// Refresh the displayed values from a frame (called a few times per second).
+  /// Refresh the displayed values from a frame (a Frame of bridge.js; a few times per second).
   update(frame) {
     if (this.body >= 0) {
-      const o = 6 * this.body, j = frame.jointForces;
-      const n = Math.hypot(j[o], j[o + 1], j[o + 2]), f = Math.hypot(j[o + 3], j[o + 4], j[o + 5]);
+      const b = this.body, jf = (k) => frame.jointForce(b, k);
+      const n = Math.hypot(jf(0), jf(1), jf(2)), f = Math.hypot(jf(3), jf(4), jf(5));
       this.force.textContent = `joint load: |f| = ${f.toFixed(1)} N, |n| = ${n.toFixed(2)} N m`;
     }
-    for (const { d, row } of this.rowEls) {
-      const v = this.app.bridge.dofValue(frame, d);
-      row.querySelector('.dof-value').textContent = Number.isFinite(v) ? `q = ${v.toFixed(3)}` : `v = ${frame.v[d].toFixed(3)}`;
+    const qIndex = this.app.bridge.model.dofQIndex;
+    for (const { d, value } of this.rowEls) {
+      const qi = qIndex[d];
+      value.textContent = qi >= 0 ? `q = ${frame.q(qi).toFixed(3)}` : `v = ${frame.v(d).toFixed(3)}`;
     }
   }
 

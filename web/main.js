@@ -1,13 +1,13 @@
-// The app: init (wasm, viewer, controls, joint panel, plots) and the animate loop.
+// The app: init (physics worker, viewer, controls, joint panel, plots) and the render loop.
 //
-// Physics runs on a fixed step dt: each frame adds the elapsed wall time × speed to an
-// accumulator and takes whole steps from it. Catch-up is clamped twice (at most 100 ms of
-// wall time per frame, and a physics compute budget per frame from the measured step
-// cost: 20 ms, or half the last frame interval when frames are slower, at most 60 ms);
-// when the clamp bites the backlog is dropped, so a slow machine runs slower than real
-// time instead of spiralling. Rendering runs at the display rate.
+// Physics runs in a Web Worker (physics_host.js, docs/web.md "Physics worker"): it owns
+// the Simulation, steps it in real time on a fixed dt and posts frames. The page sends the
+// user's commands to it (bridge.js), keeps a mirror of its state for the controls, and at
+// every display frame draws the newest frame received. A slow renderer (software GL)
+// therefore no longer slows the physics down, and a busy physics worker does not delay
+// the page's input handling.
 import * as THREE from 'three';
-import { loadAnthrodyn } from './bridge.js';
+import { Frame, startPhysics } from './bridge.js';
 import { Viewer } from './viewer.js';
 import { buildControls } from './controls.js';
 import { JointPanel } from './jointpanel.js';
@@ -15,46 +15,57 @@ import { Plots } from './plots.js';
 import { Recorder } from './csv.js';
 import { MocapMode } from './mocap.js';
 import { poseAt } from './pose.js';
-import { dragForce, dragStretch } from './drag.js';
+import { HEADER, MODES } from './protocol.js';
 
-const MAX_FRAME_WALL = 0.1; // s of wall time credited per frame at most
-const PHYSICS_BUDGET_MS = 20; // physics compute per frame at 60 fps
-const PHYSICS_BUDGET_MAX_MS = 60; // ... and at most, however slow the frames are
+const LOCKED = MODES.indexOf('locked');
+const SETTERS = {
+  dt: 'setTimeStep',
+  integrator: 'setIntegrator',
+  algorithm: 'setAlgorithm',
+  limits: 'setLimitsEnabled',
+  tracking: 'setTrackingTimeConstant',
+  solver: 'setAccelerationSolver',
+};
+const TIMING_SAMPLES = 256; // per-frame timings kept for tests/web/perf.mjs
 
-// scratch for poses read every frame (core coordinates)
+// scratch (core coordinates): nothing is allocated per frame
 const bodyPosition = new THREE.Vector3();
 const bodyRotation = new THREE.Quaternion();
+const dragShown = { point: [0, 0, 0], force: [0, 0, 0], stretch: 0 };
 
 class App {
   constructor(bridge, dom) {
-    this.bridge = bridge;
-    this.sim = bridge.sim;
+    this.bridge = bridge; // the PhysicsClient: commands, mirror, frames
+    this.state = bridge.state;
     this.dom = dom;
-    this.playing = false;
+    this.playing = false; // what the page asked for (the worker confirms in its status)
+    this.playRequest = 0; // id of the last play/pause request
     this.error = null;
-    this.accum = 0;
-    this.lastNow = performance.now();
-    this.stepUs = 0;
-    this.rtf = 0;
-    this.frames = 0;
+    this.frames = 0; // display frames drawn
+    this.frame = new Frame(); // the frame on screen
+    this.hasFrame = false;
+    this.reframe = true;
     this.drag = null;
     this.selectedBody = 0;
+    this.followBody = 0;
+    this.timing = { work: new Float64Array(TIMING_SAMPLES), render: new Float64Array(TIMING_SAMPLES), n: 0 };
+    const st = this.state.settings;
     this.settings = {
-      speed: 1,
-      dt: this.sim.timeStep(),
-      integrator: this.sim.integrator(),
-      algorithm: this.sim.algorithm(),
-      humans: this.sim.humanCount(),
+      speed: this.state.speed,
+      dt: st.dt,
+      integrator: st.integrator,
+      algorithm: st.algorithm,
+      humans: this.state.model.humans,
       selectedHuman: 0,
       scenario: 'custom',
       follow: true,
-      limits: this.sim.limitsEnabled(),
-      tracking: this.sim.trackingTimeConstant(),
-      solver: this.sim.accelerationSolver(),
+      limits: st.limits,
+      tracking: st.tracking,
+      solver: st.solver,
     };
-    this.humanParams = this.sim.human(0);
-    this.populations = bridge.module.populationNames();
-    this.scenarios = ['custom', ...bridge.module.scenarioNames()];
+    this.humanParams = { ...bridge.human(0) };
+    this.populations = this.state.populations;
+    this.scenarios = ['custom', ...this.state.scenarios];
 
     this.viewer = new Viewer(dom.viewport);
     this.recorder = new Recorder();
@@ -63,25 +74,26 @@ class App {
     this.mocap = new MocapMode(this, dom.plots);
     this.controls = buildControls(this);
     this.installDrag();
+    bridge.on('model', (options) => this.onModelChanged(options.reframe !== false));
+    bridge.on('status', (msg) => this.onStatus(msg));
+    bridge.on('error', (msg) => this.fail(new Error(msg)));
     this.onModelChanged(true);
     dom.error.addEventListener('click', () => this.clearError());
   }
 
   // ---- actions -------------------------------------------------------------------------
-  guard(fn) {
-    try {
-      fn();
-      return true;
-    } catch (e) {
+  /// A command's promise -> true, or false after showing its error in the banner.
+  command(promise) {
+    return promise.then(() => true, (e) => {
       this.fail(e);
       return false;
-    }
+    });
   }
 
   fail(e) {
     const msg = e && e.message ? e.message : String(e);
     this.error = msg;
-    this.playing = false;
+    if (this.playing) this.setPlaying(false);
     this.dom.error.textContent = `Error: ${msg} (click to dismiss)`;
     this.dom.error.hidden = false;
     this.controls?.refresh();
@@ -92,62 +104,67 @@ class App {
     this.dom.error.hidden = true;
   }
 
+  setPlaying(on) {
+    this.playing = on;
+    const p = this.bridge.play(on);
+    this.playRequest = this.bridge.lastId;
+    this.command(p);
+    this.controls?.refresh();
+  }
+
   togglePlay() {
     if (this.mocap.active) return this.mocap.togglePlay();
     if (!this.playing && this.error) this.clearError();
-    this.playing = !this.playing;
-    this.accum = 0;
-    this.controls.refresh();
+    this.setPlaying(!this.playing);
   }
 
   singleStep() {
     if (this.mocap.active) this.mocap.exit();
     this.playing = false;
-    if (this.guard(() => { this.applyDrag(); this.sim.step(1); })) this.afterStep();
+    this.command(this.bridge.step());
+    this.playRequest = this.bridge.lastId; // the step pauses the worker
     this.controls.refresh();
   }
 
   reset() {
     if (this.mocap.active) return this.mocap.restart();
-    this.guard(() => this.sim.reset());
-    this.accum = 0;
+    this.command(this.bridge.call('reset'));
     this.recorder.reset(this.bridge.model);
     this.plots.clear();
     this.clearError();
   }
 
   apply(what, value) {
-    const ok = this.guard(() => {
-      if (what === 'dt') this.sim.setTimeStep(value);
-      else if (what === 'integrator') this.sim.setIntegrator(value);
-      else if (what === 'algorithm') this.sim.setAlgorithm(value);
-      else if (what === 'limits') this.sim.setLimitsEnabled(value);
-      else if (what === 'tracking') this.sim.setTrackingTimeConstant(value);
-      else if (what === 'solver') this.sim.setAccelerationSolver(value);
+    return this.command(this.bridge.call(SETTERS[what], value)).then((ok) => {
+      this.syncSettings(); // the values in force (a refused one springs back)
+      this.controls.refresh();
+      return ok;
     });
-    this.syncSettings();
-    this.stepUs = 0; // re-measure the step cost
-    this.controls.refresh();
-    return ok;
+  }
+
+  setSpeed(value) {
+    this.bridge.setSpeed(value);
   }
 
   setControl(dof, mode, target) {
-    const ok = this.guard(() => this.sim.setControl(dof, mode, target));
-    this.updateHighlights();
-    return ok;
+    return this.command(this.bridge.call('setControl', dof, mode, target)).then((ok) => {
+      this.updateHighlights();
+      return ok;
+    });
   }
 
   setHumanCount(n) {
-    if (this.guard(() => this.sim.setHumanCount(n))) this.onModelChanged(true);
-    this.settings.humans = this.sim.humanCount();
-    this.controls.refresh();
+    return this.command(this.bridge.callWith({ reframe: true }, 'setHumanCount', n)).then(() => {
+      this.settings.humans = this.bridge.model.humans;
+      this.controls.refresh();
+    });
   }
 
   selectHuman(h) {
-    h = Math.max(0, Math.min(this.sim.humanCount() - 1, Math.round(h)));
+    h = Math.max(0, Math.min(this.bridge.model.humans - 1, Math.round(h)));
     this.settings.selectedHuman = h;
-    Object.assign(this.humanParams, this.sim.human(h));
-    const r = this.sim.humanRange(h);
+    Object.assign(this.humanParams, this.bridge.human(h));
+    const r = this.bridge.humanRange(h);
     this.followBody = r.firstBody;
     this.joints.setHuman(h);
     this.selectBody(r.firstBody);
@@ -156,41 +173,46 @@ class App {
 
   rebuildSelectedHuman() {
     const h = this.settings.selectedHuman;
-    const ok = this.guard(() => this.sim.setHuman(h, { ...this.humanParams }));
-    if (ok) this.onModelChanged(false);
-    else Object.assign(this.humanParams, this.sim.human(h)); // show the values in force
-    this.controls.refresh();
+    return this.command(this.bridge.callWith({ reframe: false }, 'setHuman', h, { ...this.humanParams })).then((ok) => {
+      if (!ok) Object.assign(this.humanParams, this.bridge.human(h)); // show the values in force
+      this.controls.refresh();
+    });
   }
 
   /// A core preset, or 'custom': the current humans standing on the grid, gravity on.
   runScenario(name) {
-    const run = () => {
-      if (name === 'custom') {
-        const hs = Array.from({ length: this.sim.humanCount() }, (_, h) => this.sim.human(h));
-        this.sim.setHumans(hs);
-        this.sim.setGravity([0, 0, -9.81]);
-      } else {
-        this.sim.runScenario(name);
+    const b = this.bridge;
+    const run = name === 'custom'
+      ? b.callWith({ reframe: true }, 'setHumans', this.state.humans.map((h) => ({ ...h }))).then(() => b.call('setGravity', [0, 0, -9.81]))
+      : b.callWith({ reframe: true }, 'runScenario', name);
+    return this.command(run).then((ok) => {
+      if (ok) {
+        this.settings.scenario = name;
+        this.setPlaying(true);
       }
-    };
-    if (this.guard(run)) {
-      this.settings.scenario = name;
-      this.onModelChanged(true);
-      this.playing = true;
-    }
-    this.syncSettings();
-    this.controls.refresh();
+      this.syncSettings();
+      this.controls.refresh();
+    });
   }
 
   /// Show the settings in force (after a change was refused, or a preset set its own).
   syncSettings() {
-    const st = this.settings;
-    st.dt = this.sim.timeStep();
-    st.integrator = this.sim.integrator();
-    st.algorithm = this.sim.algorithm();
-    st.limits = this.sim.limitsEnabled();
-    st.tracking = this.sim.trackingTimeConstant();
-    st.solver = this.sim.accelerationSolver();
+    const st = this.settings, w = this.state.settings;
+    st.dt = w.dt;
+    st.integrator = w.integrator;
+    st.algorithm = w.algorithm;
+    st.limits = w.limits;
+    st.tracking = w.tracking;
+    st.solver = w.solver;
+  }
+
+  onStatus(msg) {
+    if (msg.command >= this.playRequest && !this.mocap.active && this.playing !== msg.playing) {
+      this.playing = msg.playing; // the worker stopped by itself (an error) or confirms
+    }
+    this.syncSettings();
+    if (msg.controls) this.updateHighlights();
+    this.controls?.refresh();
   }
 
   exportCsv() {
@@ -204,8 +226,8 @@ class App {
     this.selectedBody = b;
     if (m.bodyHuman[b] !== this.settings.selectedHuman) {
       this.settings.selectedHuman = m.bodyHuman[b];
-      Object.assign(this.humanParams, this.sim.human(m.bodyHuman[b]));
-      this.followBody = this.sim.humanRange(m.bodyHuman[b]).firstBody;
+      Object.assign(this.humanParams, this.bridge.human(m.bodyHuman[b]));
+      this.followBody = this.bridge.humanRange(m.bodyHuman[b]).firstBody;
     }
     this.joints.setBody(b);
     const d = m.bodyDofs[b][0];
@@ -220,45 +242,58 @@ class App {
   }
 
   updateHighlights() {
+    if (this.mocap.active) return;
     const m = this.bridge.model;
-    const modes = this.sim.controlModes();
+    const modes = this.state.modes;
     const locked = new Set();
-    modes.forEach((k, d) => { if (k === 'locked') locked.add(m.dofBodies[d]); });
+    for (let d = 0; d < modes.length; ++d) if (modes[d] === LOCKED) locked.add(m.dofBodies[d]);
     this.viewer.setHighlights(this.selectedBody, locked);
   }
 
+  /// A new model from the worker (rebuild, preset): meshes, panels, plots.
   onModelChanged(reframe) {
-    const m = this.bridge.describe();
+    const m = this.bridge.model;
+    // DOFs of each body (a body's joint owns them), for the joint panel
+    m.bodyDofs = Array.from({ length: m.nbodies }, () => []);
+    m.dofBodies.forEach((b, d) => m.bodyDofs[b].push(d));
     if (this.mocap.active) this.mocap.exit(); // a new scene: back to the simulator
     this.viewer.setModel(m);
     this.recorder.reset(m);
     this.plots.clear();
-    this.accum = 0;
-    this.stepUs = 0; // re-measure the step cost for the new model
-    this.rtf = 0;
     this.drag = null;
+    this.hasFrame = false; // until the first frame of this model arrives
+    this.reframe = this.reframe || reframe;
     this.settings.humans = m.humans;
     const h = Math.min(this.settings.selectedHuman, m.humans - 1);
     this.settings.selectedHuman = h;
-    Object.assign(this.humanParams, this.sim.human(h));
+    Object.assign(this.humanParams, this.bridge.human(h));
     this.joints.setHuman(h);
-    const first = this.sim.humanRange(h).firstBody;
+    const first = this.bridge.humanRange(h).firstBody;
     this.followBody = first;
     this.selectBody(this.selectedBody < m.nbodies && m.bodyHuman[this.selectedBody] === h ? this.selectedBody : first);
-    const f = this.bridge.frame();
-    this.viewer.update(f.poses);
-    if (reframe) this.viewer.frameAll(f.poses);
   }
 
-  // ---- mouse drag: a spring force on the grabbed point ------------------------------------
+  /// The newest frame the page has (received or on screen), or null.
+  latest() {
+    const v = this.bridge.newest || this.bridge.shown;
+    return v && v[HEADER.model] === this.state.version ? v : null;
+  }
+
+  /// A DOF's angle in the newest frame: its coordinate when it has one, else NaN.
+  dofValue(d) {
+    const v = this.latest();
+    const qi = this.bridge.model.dofQIndex[d];
+    return v && qi >= 0 ? v[this.bridge.at.q + qi] : NaN;
+  }
+
+  // ---- mouse drag: a spring force on the grabbed point (applied in the worker) ----------------
   installDrag() {
     const canvas = this.viewer.renderer.domElement;
     canvas.addEventListener('pointerdown', (e) => {
-      if (e.button !== 0 || this.mocap.active) return;
+      if (e.button !== 0 || this.mocap.active || !this.hasFrame) return;
       const hit = this.viewer.pick(e.clientX, e.clientY);
       if (!hit) return;
-      const f = this.bridge.frame();
-      poseAt(f.poses, 0, hit.body, bodyPosition, bodyRotation);
+      poseAt(this.frame.view, this.frame.at.poses, hit.body, bodyPosition, bodyRotation);
       const pBody = hit.pointCore.clone().sub(bodyPosition).applyQuaternion(bodyRotation.invert());
       this.drag = {
         body: hit.body,
@@ -268,25 +303,24 @@ class App {
         x0: e.clientX,
         y0: e.clientY,
         moved: false,
-        force: null, // set by applyDrag: the force [N] and the point [m] it acts at, world
-        point: [0, 0, 0],
-        forceOut: [0, 0, 0],
       };
       this.viewer.controls.enabled = false;
       canvas.setPointerCapture(e.pointerId);
     });
     canvas.addEventListener('pointermove', (e) => {
-      if (!this.drag) return;
-      if (Math.hypot(e.clientX - this.drag.x0, e.clientY - this.drag.y0) > 4) this.drag.moved = true;
-      const t = this.viewer.dragTarget(e.clientX, e.clientY, this.drag.planePoint);
-      if (t) this.drag.target = [t.x, t.y, t.z];
+      const d = this.drag;
+      if (!d) return;
+      if (Math.hypot(e.clientX - d.x0, e.clientY - d.y0) > 4) d.moved = true;
+      const t = this.viewer.dragTarget(e.clientX, e.clientY, d.planePoint);
+      if (t) d.target = [t.x, t.y, t.z];
+      if (d.moved) this.bridge.drag(d.body, d.pBody, d.target);
     });
     const end = (e) => {
       if (!this.drag) return;
       if (!this.drag.moved) this.selectBody(this.drag.body);
+      else this.bridge.dragEnd();
       this.drag = null;
       this.viewer.controls.enabled = true;
-      this.guard(() => this.sim.clearExternalForces());
       this.viewer.showArrow(null);
       if (canvas.hasPointerCapture(e.pointerId)) canvas.releasePointerCapture(e.pointerId);
     };
@@ -294,159 +328,158 @@ class App {
     canvas.addEventListener('pointercancel', end);
   }
 
-  /// Set the drag spring force (drag.js) for the coming steps.
-  applyDrag() {
-    if (!this.drag || !this.drag.moved) return;
-    const d = this.drag;
-    const xp = this.sim.bodyPoint(d.body, d.pBody);
-    const F = dragForce(this.bridge.model.masses[d.body], d.target, xp, d.forceOut);
-    this.sim.clearExternalForces();
-    this.sim.setExternalForce(d.body, d.pBody, F);
-    d.force = F;
-    for (let i = 0; i < 3; ++i) d.point[i] = xp[i];
-  }
-
   // ---- the loop ---------------------------------------------------------------------------
-  afterStep() {
-    this.lastFrame = this.bridge.frame();
+  tick() {
+    const t0 = performance.now();
+    if (this.mocap.active) {
+      this.tickMocap(t0);
+    } else {
+      const f = this.bridge.takeFrame(this.frame); // (the bridge drops frames of older models)
+      if (f) this.show(f);
+      if (this.hasFrame && this.frames % 10 === 0) this.hud(this.frame);
+    }
+    const t1 = performance.now();
+    this.viewer.render();
+    const t2 = performance.now();
+    const k = this.timing.n++ % TIMING_SAMPLES;
+    this.timing.work[k] = t1 - t0;
+    this.timing.render[k] = t2 - t1;
+    this.frames++;
+    requestAnimationFrame(() => this.tick());
   }
 
-  tick(now) {
-    const rawWallMs = now - this.lastNow;
-    const wall = Math.min(rawWallMs / 1000, MAX_FRAME_WALL);
-    // physics compute allowed this frame: half the last frame interval, within
-    // [PHYSICS_BUDGET_MS, PHYSICS_BUDGET_MAX_MS]. At 60 fps that is 20 ms; when rendering
-    // itself is slow (software GL) physics gets a proportional share, and since its share
-    // never exceeds the interval it came from, the frame time cannot run away.
-    const budgetMs = Math.min(Math.max(0.5 * rawWallMs, PHYSICS_BUDGET_MS), PHYSICS_BUDGET_MAX_MS);
-    this.lastNow = now;
-    if (this.mocap.active) {
-      this.tickMocap(wall);
-      requestAnimationFrame((t) => this.tick(t));
-      return;
-    }
-    if (this.playing && !this.error) {
-      const dt = this.sim.timeStep();
-      this.accum += wall * this.settings.speed;
-      let n = Math.floor(this.accum / dt);
-      // unknown cost (start, rebuild, new integrator): one step, then measured
-      const nmax = this.stepUs > 0 ? Math.max(1, Math.floor((budgetMs * 1000) / this.stepUs)) : 1;
-      if (n > nmax) {
-        n = nmax;
-        this.accum = 0; // behind: drop the backlog rather than spiral
-      } else {
-        this.accum -= n * dt;
-      }
-      if (n > 0) {
-        const ok = this.guard(() => {
-          this.applyDrag();
-          const t0 = performance.now();
-          this.sim.step(n);
-          // (timers are coarse, ~0.1 ms: a floor keeps a zero reading from pinning n at 1)
-          const us = Math.max(((performance.now() - t0) * 1000) / n, 1);
-          this.stepUs = this.stepUs ? 0.9 * this.stepUs + 0.1 * us : us;
-        });
-        if (ok && wall > 0) this.rtf = 0.95 * this.rtf + 0.05 * ((n * dt) / wall);
-      }
-    } else {
-      this.rtf *= 0.95;
-    }
-
-    let f;
-    try {
-      f = this.bridge.frame();
-    } catch (e) {
-      this.fail(e);
-      requestAnimationFrame((t) => this.tick(t));
-      return;
-    }
-    if (!Number.isFinite(f.energy) || !f.poses.every(Number.isFinite)) {
+  /// Draw a new frame: instances, camera follow, the drag arrow, plots and the recording.
+  show(f) {
+    if (!f.finite()) {
       if (!this.error) this.fail(new Error(`non-finite state at t = ${f.time.toFixed(4)} s; paused (reset to continue)`));
-    } else {
-      this.viewer.update(f.poses);
-      if (this.settings.follow) {
-        poseAt(f.poses, 0, this.followBody, bodyPosition, null);
-        this.viewer.follow(bodyPosition);
-      }
-      if (this.playing) {
-        this.recorder.record(f);
-        const d = this.selectedDof;
-        this.plots.push(f.time, {
-          energy: f.energy,
-          kinetic: f.kinetic,
-          potential: f.potential,
-          L: Array.from(f.angularMomentumCom),
-          angle: d !== undefined ? this.bridge.dofValue(f, d) : NaN,
-          torque: d !== undefined ? f.tau[d] : NaN,
-        });
-      }
+      return;
     }
-    if (this.drag && this.drag.force) this.viewer.showArrow(this.drag.point, this.drag.force, dragStretch(this.drag.target, this.drag.point));
+    this.hasFrame = true;
+    const P = f.at.poses;
+    this.viewer.update(f.view, P);
+    if (this.reframe) {
+      this.viewer.frameAll(f.view, P, this.bridge.model.nbodies);
+      this.reframe = false;
+    }
+    if (this.settings.follow) {
+      poseAt(f.view, P, this.followBody, bodyPosition, null);
+      this.viewer.follow(bodyPosition);
+    }
+    const dr = this.drag && f.drag(dragShown);
+    if (dr) this.viewer.showArrow(dr.point, dr.force, dr.stretch);
     else this.viewer.showArrow(null);
-
-    if (this.frames % 10 === 0) {
-      this.dom.hud.textContent =
-        `t = ${f.time.toFixed(3)} s   RTF ${this.rtf.toFixed(2)}×   step ${this.stepUs.toFixed(0)} µs   ` +
-        `DOF ${f.activeDofs}/${this.bridge.model.nv} (${f.prescribedDofs} prescribed)   humans ${this.bridge.model.humans}   ${this.sim.algorithm()}/${this.sim.integrator()}   dt ${this.sim.timeStep()} s`;
-      const sc = this.sim.scenario();
-      this.dom.hud.textContent += sc === 'custom' ? '' : `\n${sc}: ${this.bridge.module.scenarioDescription(sc)}`;
-      this.joints.update(f);
+    if (this.playing && this.state.playing) {
+      this.recorder.record(f);
+      const d = this.selectedDof;
+      const qi = d !== undefined ? this.bridge.model.dofQIndex[d] : -1;
+      this.plots.push(f.time, f.energy, f.kinetic, f.potential,
+        f.angularMomentumCom(0), f.angularMomentumCom(1), f.angularMomentumCom(2),
+        qi >= 0 ? f.q(qi) : NaN, d !== undefined ? f.tau(d) : NaN);
     }
-    this.lastFrame = f;
-    this.frames++;
-    this.viewer.render();
-    requestAnimationFrame((t) => this.tick(t));
+  }
+
+  hud(f) {
+    const s = this.state.settings, m = this.bridge.model;
+    let text =
+      `t = ${f.time.toFixed(3)} s   RTF ${f.rtf.toFixed(2)}×   step ${f.stepUs.toFixed(0)} µs   ` +
+      `DOF ${f.activeDofs}/${m.nv} (${f.prescribedDofs} prescribed)   humans ${m.humans}   ${s.algorithm}/${s.integrator}   dt ${s.dt} s`;
+    const sc = this.state.scenario;
+    if (sc !== 'custom') text += `\n${sc}: ${this.state.descriptions[sc] ?? ''}`;
+    this.dom.hud.textContent = text;
+    this.joints.update(f);
   }
 
   /// Motion-capture mode: the clip's poses at the clip's frame rate (real time), no physics.
-  tickMocap(wall) {
-    const poses = this.mocap.advance(wall);
-    this.viewer.update(poses);
+  tickMocap(now) {
+    const wall = Math.min((now - (this.lastMocap ?? now)) / 1000, 0.1);
+    this.lastMocap = now;
+    const offset = this.mocap.advance(wall);
+    const data = this.mocap.clip.data;
+    this.viewer.update(data, offset);
     if (this.settings.follow) {
-      poseAt(poses, 0, 0, bodyPosition, null); // the clip's one human: its pelvis
+      poseAt(data, offset, 0, bodyPosition, null); // the clip's one human: its pelvis
       this.viewer.follow(bodyPosition);
     }
     this.viewer.showArrow(null);
     if (this.frames % 10 === 0) this.dom.hud.textContent = this.mocap.hud();
-    this.frames++;
-    this.viewer.render();
   }
 
   start() {
-    requestAnimationFrame((t) => {
-      this.lastNow = t;
-      this.tick(t);
-    });
+    requestAnimationFrame(() => this.tick());
   }
 }
 
-/// Test hook for the browser tests (tests/web/browser/): small, read-mostly.
+/// A read-only view of the worker's Simulation for the tests (tests/web/browser/): the
+/// getters of wasm/anthrodyn.d.ts answered from the page's mirror (as of the last message
+/// received; `window.anthrodyn.settled()` waits until it reflects every command sent).
+function simView(b) {
+  const s = b.state;
+  const dof = (d) => (typeof d === 'string' ? b.dofIndex(d) : d);
+  return {
+    humanCount: () => s.model.humans,
+    human: (h) => ({ ...s.humans[h] }),
+    humanRange: (h) => ({ ...s.ranges[h] }),
+    nv: () => s.model.nv,
+    nq: () => s.model.nq,
+    time: () => s.time,
+    scenario: () => s.scenario,
+    algorithm: () => s.settings.algorithm,
+    integrator: () => s.settings.integrator,
+    timeStep: () => s.settings.dt,
+    limitsEnabled: () => s.settings.limits,
+    accelerationSolver: () => s.settings.solver,
+    dofIndex: (name) => b.dofIndex(name),
+    controlMode: (d) => b.controlMode(dof(d)),
+    controlTarget: (d) => b.controlTarget(dof(d)),
+    isLocked: (d) => b.controlMode(dof(d)) === 'locked',
+    activeDofs: () => s.activeDofs,
+  };
+}
+
+/// Test hook for the browser tests (tests/web/browser/): small, read-mostly, synchronous
+/// (Playwright's waitForFunction needs plain values); settled() is the one promise.
 function installTestHook(app) {
   const b = app.bridge;
+  const velocities = new Map();
+  let asking = false;
   window.anthrodyn = {
     ready: true,
     app,
-    sim: app.sim,
-    time: () => app.sim.time(),
-    nv: () => app.sim.nv(),
-    activeDofs: () => app.sim.activeDofs(),
-    humans: () => app.sim.humanCount(),
+    bridge: b,
+    sim: simView(b),
+    /// Resolves when the worker has handled every command sent so far (the mirror is current).
+    settled: () => b.settled().then(() => true),
+    time: () => b.state.time,
+    nv: () => b.model.nv,
+    activeDofs: () => b.state.activeDofs,
+    humans: () => b.model.humans,
     frames: () => app.frames,
-    playing: () => app.playing,
+    /// Asked to run, or not yet confirmed stopped by the worker.
+    playing: () => app.playing || b.state.playing,
     error: () => app.error,
     play: (on = true) => { if (app.playing !== on) app.togglePlay(); },
     /// Motion-capture mode: {loaded, active, playing, frame, frames, fileFrames, dof, torquePoints, residualPoints, meanFz}.
     mocap: () => app.mocap.state(),
-    dofValue: (name) => b.dofValue(b.frame(), app.sim.dofIndex(name)),
-    dofVelocity: (name) => b.frame().v[app.sim.dofIndex(name)],
+    dofValue: (name) => app.dofValue(b.dofIndex(name)),
+    dofVelocity: (name) => { const v = app.latest(); return v ? v[b.at.v + b.dofIndex(name)] : NaN; },
     bodyIndex: (name) => b.model.bodyNames.indexOf(name),
-    bodyVelocity: (body) => Array.from(app.sim.bodyPoint(body, [0, 0, 0])).slice(3),
-    /// CSS-pixel position of a body point (its visual centre by default) on the page.
+    /// World velocity of a body's origin: the worker's last answer (each call asks again, so
+    /// a polling caller sees it refreshed within one round trip).
+    bodyVelocity: (body) => {
+      if (!asking) {
+        asking = true;
+        b.call('bodyPoint', body, [0, 0, 0])
+          .then((p) => velocities.set(body, Array.from(p).slice(3)))
+          .catch(() => {})
+          .finally(() => { asking = false; });
+      }
+      return velocities.get(body) ?? [0, 0, 0];
+    },
+    /// CSS-pixel position of a body point (its visual centre by default) on the page, as drawn.
     bodyScreenPosition: (body) => {
-      const f = b.frame();
       const c = b.model.visuals[body].center;
       const pos = new THREE.Vector3(), rot = new THREE.Quaternion();
-      poseAt(f.poses, 0, body, pos, rot);
+      poseAt(app.frame.view, app.frame.at.poses, body, pos, rot);
       pos.add(new THREE.Vector3(c[0], c[1], c[2]).applyQuaternion(rot));
       const w = app.viewer.coreToWorld(pos).project(app.viewer.camera);
       const r = app.viewer.renderer.domElement.getBoundingClientRect();
@@ -471,13 +504,18 @@ async function main() {
   window.addEventListener('error', (e) => (app ? app.fail(e.error || e.message) : showError(e.message)));
   window.addEventListener('unhandledrejection', (e) => (app ? app.fail(e.reason) : showError(String(e.reason))));
   try {
-    const bridge = await loadAnthrodyn();
+    const bridge = await startPhysics().ready;
     app = new App(bridge, dom);
-    installTestHook(app);
     app.start();
+    // wait for the first frame drawn, so the hook reads a drawn scene
+    await new Promise((resolve) => {
+      const wait = () => (app.hasFrame ? resolve() : requestAnimationFrame(wait));
+      wait();
+    });
+    installTestHook(app);
     const params = new URLSearchParams(location.search);
-    if (params.has('humans')) app.setHumanCount(Number(params.get('humans')));
-    if (params.has('scenario')) app.runScenario(params.get('scenario'));
+    if (params.has('humans')) await app.setHumanCount(Number(params.get('humans')));
+    if (params.has('scenario')) await app.runScenario(params.get('scenario'));
     if (params.get('play') === '1' && !app.playing) app.togglePlay();
   } catch (e) {
     showError(e && e.message ? e.message : String(e));

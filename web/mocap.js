@@ -1,6 +1,6 @@
 // Motion-capture mode: a BVH clip (file input) run once through the module's Mocap binding
-// (retarget onto one human with the selected human's parameters, smoothing, inverse
-// dynamics), then played back on one human at the clip's frame rate, looping, with plots of
+// in the physics worker (retarget onto one human with the selected human's parameters,
+// smoothing, inverse dynamics; physics_host.js), then played back on one human at the clip's frame rate, looping, with plots of
 // the chosen DOF's torque and the root residual force over the whole clip and a playhead.
 // The simulator is paused, untouched, while this mode is on; leaving it shows the
 // simulation again.
@@ -59,7 +59,7 @@ export class MocapMode {
     this.lastDraw = 0;
     // DOF names without the scene's h<k>/ prefix (every human has the same DOFs)
     const names = app.bridge.model.dofNames;
-    const r = app.sim.humanRange(0);
+    const r = app.bridge.humanRange(0);
     this.dofChoices = names.slice(r.firstDof, r.firstDof + r.dofCount).map((n) => n.replace(/^h\d+\//, ''));
     this.settings = { active: false, dof: this.dofChoices.includes('r_knee_flexion') ? 'r_knee_flexion' : this.dofChoices[6] };
 
@@ -87,48 +87,29 @@ export class MocapMode {
     this.input.click();
   }
 
-  /// Run the pipeline on BVH text for the selected human; enters mocap mode and plays.
+  /// Run the pipeline (in the worker) on BVH text for the selected human; enters mocap
+  /// mode and plays. Resolves true, or false after showing the error.
   load(text, name = 'BVH') {
-    const M = this.app.bridge.module;
-    const human = this.app.sim.human(this.app.settings.selectedHuman);
-    let mc = null;
-    const ok = this.app.guard(() => {
-      mc = new M.Mocap(text, human, 'auto', name);
-      const L = mc.layout();
-      this.clip = {
-        name,
-        N: mc.frameCount(),
-        fileFrames: mc.fileFrameCount(),
-        firstFrame: mc.firstFrame(),
-        dt: mc.frameTime(),
-        nq: mc.nq(),
-        nv: mc.nv(),
-        nb: mc.nbodies(),
-        unit: mc.unit(),
-        unitInferred: mc.unitInferred(),
-        scale: mc.scale(),
-        weight: mc.bodyWeight(),
-        interior: [mc.interiorBegin(), mc.interiorEnd()],
-        layout: L,
-        data: mc.data().slice(), // one bulk copy: immune to heap growth
-        dofNames: mc.dofNames(),
-        model: {
-          nbodies: mc.nbodies(),
-          visuals: mc.visuals(),
-          humans: 1,
-          bodyHuman: new Array(mc.nbodies()).fill(0),
-        },
+    const human = this.app.bridge.human(this.app.settings.selectedHuman);
+    return this.app.bridge.mocap(text, human, name).then((clip) => {
+      clip.model = {
+        nbodies: clip.nb,
+        visuals: clip.visuals,
+        humans: 1,
+        bodyHuman: new Array(clip.nb).fill(0),
       };
+      this.clip = clip;
+      this.t = 0;
+      this.frame = 0;
+      this.enter();
+      this.fillPlots();
+      this.playing = true;
+      this.app.controls.refresh();
+      return true;
+    }, (e) => {
+      this.app.fail(e);
+      return false;
     });
-    if (mc) mc.delete();
-    if (!ok) return false;
-    this.t = 0;
-    this.frame = 0;
-    this.enter();
-    this.fillPlots();
-    this.playing = true;
-    this.app.controls.refresh();
-    return true;
   }
 
   enter() {
@@ -138,12 +119,12 @@ export class MocapMode {
       return false;
     }
     if (!this.active) {
-      this.app.playing = false; // the simulation waits
+      if (this.app.playing) this.app.setPlaying(false); // the simulation waits
       this.app.drag = null;
       this.active = true;
       this.app.viewer.setModel(this.clip.model);
       this.app.viewer.setHighlights(-1, new Set());
-      this.app.viewer.frameAll(this.poses(this.frame));
+      this.app.viewer.frameAll(this.clip.data, this.posesOffset(this.frame), this.clip.nb);
     }
     this.settings.active = true;
     this.ensureCharts();
@@ -163,9 +144,11 @@ export class MocapMode {
     this.app.plots.setVisible(true);
     this.app.viewer.setModel(this.app.bridge.model);
     this.app.updateHighlights();
-    const f = this.app.bridge.frame();
-    this.app.viewer.update(f.poses);
-    this.app.viewer.frameAll(f.poses);
+    const f = this.app.frame;
+    if (this.app.hasFrame) {
+      this.app.viewer.update(f.view, f.at.poses);
+      this.app.viewer.frameAll(f.view, f.at.poses, this.app.bridge.model.nbodies);
+    }
     this.app.controls.refresh();
   }
 
@@ -180,10 +163,9 @@ export class MocapMode {
     this.frame = 0;
   }
 
-  /// Poses (7 per body) of row k: a view into the clip's copy.
-  poses(k) {
-    const c = this.clip, L = c.layout, s = L.posesStride;
-    return c.data.subarray(L.poses + k * s, L.poses + (k + 1) * s);
+  /// Offset in the clip's data of row k's poses (7 per body).
+  posesOffset(k) {
+    return this.clip.layout.poses + k * this.clip.layout.posesStride;
   }
 
   dofIndex() {
@@ -195,7 +177,8 @@ export class MocapMode {
     if (this.clip) this.fillPlots();
   }
 
-  /// Advance playback by `wall` seconds (looping) and return the poses to show.
+  /// Advance playback by `wall` seconds (looping); returns the offset of the poses to show
+  /// in the clip's data.
   advance(wall) {
     const c = this.clip;
     if (this.playing) {
@@ -209,7 +192,7 @@ export class MocapMode {
       this.charts.torque.plot.redraw(false, false);
       this.charts.residual.plot.redraw(false, false);
     }
-    return this.poses(this.frame);
+    return this.posesOffset(this.frame);
   }
 
   ensureCharts() {

@@ -63,6 +63,7 @@ export class Plots {
       ],
       { tau: { range: (u, lo, hi) => padRange(lo, hi) } },
     );
+    this.charts = [this.energy, this.momentum, this.dof];
     this.lastDraw = 0;
   }
 
@@ -77,25 +78,31 @@ export class Plots {
   }
 
   clear() {
-    for (const c of [this.energy, this.momentum, this.dof]) {
+    for (const c of this.charts) {
       c.data.forEach((a) => (a.length = 0));
       c.plot.setData(c.data);
     }
   }
 
-  push(t, values) {
-    const add = (c, ys) => {
-      c.data[0].push(t);
-      ys.forEach((y, i) => c.data[i + 1].push(Number.isFinite(y) ? y : null));
-      if (c.data[0].length > WINDOW) c.data.forEach((a) => a.shift());
-    };
-    add(this.energy, [values.energy, values.kinetic, values.potential]);
-    add(this.momentum, values.L);
-    add(this.dof, [values.angle, values.torque]);
+  /// One sample per chart series (scalars: no object per sample). Non-finite values are gaps.
+  push(t, energy, kinetic, potential, Lx, Ly, Lz, angle, torque) {
+    add(this.energy, t, energy, kinetic, potential);
+    add(this.momentum, t, Lx, Ly, Lz);
+    add(this.dof, t, angle, torque);
     const now = performance.now();
     if (now - this.lastDraw > REDRAW_MS) {
       this.lastDraw = now;
-      for (const c of [this.energy, this.momentum, this.dof]) c.plot.setData(c.data);
+      for (const c of this.charts) c.plot.setData(c.data);
     }
   }
+}
+
+/// Append a sample to a chart's rolling window (shift keeps WINDOW samples).
+function add(c, t, a, b, d) {
+  const data = c.data;
+  data[0].push(t);
+  data[1].push(Number.isFinite(a) ? a : null);
+  data[2].push(Number.isFinite(b) ? b : null);
+  if (data.length > 3) data[3].push(Number.isFinite(d) ? d : null);
+  if (data[0].length > WINDOW) for (let i = 0; i < data.length; ++i) data[i].shift();
 }

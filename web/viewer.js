@@ -6,18 +6,16 @@
 // it unchanged; picking converts hit points back with core.worldToLocal.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { POSE_STRIDE, poseAt } from './pose.js';
+import { poseAt } from './pose.js';
 
 const BASE_COLOR = new THREE.Color();
 const SELECTED = new THREE.Color(0xffd43b);
 const LOCKED = new THREE.Color(0xe8590c);
 const MARKER = new THREE.Color(0x868e96);
 
-// scratch of update() and follow(): nothing is allocated per frame
-const _m = new THREE.Matrix4(), _local = new THREE.Matrix4();
-const _p = new THREE.Vector3(), _q = new THREE.Quaternion(), _s = new THREE.Vector3();
-const _w = new THREE.Vector3();
-const ONE = new THREE.Vector3(1, 1, 1), IDENTITY = new THREE.Quaternion();
+// scratch of update(), follow() and showArrow(): nothing is allocated per frame
+const _p = new THREE.Vector3(), _q = new THREE.Quaternion();
+const _w = new THREE.Vector3(), _dir = new THREE.Vector3();
 
 export class Viewer {
   constructor(container) {
@@ -81,6 +79,13 @@ export class Viewer {
     this.model = model;
     this.visualBodies = []; // instance -> body
     model.visuals.forEach((v, b) => { if (v.present) this.visualBodies.push(b); });
+    // per instance: the ellipsoid's centre (3) and semi-axes (3) in its body frame
+    this.visualShape = new Float64Array(6 * this.visualBodies.length);
+    this.visualBodies.forEach((b, i) => {
+      const v = model.visuals[b];
+      this.visualShape.set(v.center, 6 * i);
+      this.visualShape.set(v.semiAxes, 6 * i + 3);
+    });
     // coarser ellipsoids for crowds: 100 humans are 1600 instances
     const geo = model.humans > 20 ? new THREE.SphereGeometry(1, 14, 10) : new THREE.SphereGeometry(1, 24, 16);
     const mat = new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.05 });
@@ -129,33 +134,51 @@ export class Viewer {
     if (this.markers.instanceColor) this.markers.instanceColor.needsUpdate = true;
   }
 
-  /// Place every body from the frame's poses (7 per body, core world frame).
-  update(poses) {
-    const m = _m, local = _local, p = _p, q = _q, s = _s;
-    this.visualBodies.forEach((b, i) => {
-      poseAt(poses, 0, b, p, q);
-      m.compose(p, q, ONE);
-      const v = this.model.visuals[b];
-      local.compose(p.set(v.center[0], v.center[1], v.center[2]), IDENTITY, s.set(v.semiAxes[0], v.semiAxes[1], v.semiAxes[2]));
-      m.multiply(local);
-      this.bodies.setMatrixAt(i, m);
-    });
-    for (let b = 0; b < this.model.nbodies; ++b) {
-      poseAt(poses, 0, b, p, null);
-      m.makeTranslation(p.x, p.y, p.z);
-      this.markers.setMatrixAt(b, m);
+  /// Place every body from the poses (7 per body, core world frame, pose.js) starting at
+  /// `offset` in `view`. Writes the instance matrices directly: per ellipsoid
+  /// M = [R S | p + R c] with R the body rotation, S = diag(semi-axes), c the centre.
+  update(view, offset) {
+    const out = this.bodies.instanceMatrix.array, shape = this.visualShape, vb = this.visualBodies;
+    const p = _p, q = _q;
+    for (let i = 0; i < vb.length; ++i) {
+      poseAt(view, offset, vb[i], p, q);
+      // rotation matrix of the unit quaternion (as THREE.Matrix4.compose)
+      const x2 = q.x + q.x, y2 = q.y + q.y, z2 = q.z + q.z;
+      const xx = q.x * x2, xy = q.x * y2, xz = q.x * z2, yy = q.y * y2, yz = q.y * z2, zz = q.z * z2;
+      const wx = q.w * x2, wy = q.w * y2, wz = q.w * z2;
+      const r00 = 1 - (yy + zz), r01 = xy - wz, r02 = xz + wy;
+      const r10 = xy + wz, r11 = 1 - (xx + zz), r12 = yz - wx;
+      const r20 = xz - wy, r21 = yz + wx, r22 = 1 - (xx + yy);
+      const k = 6 * i, cx = shape[k], cy = shape[k + 1], cz = shape[k + 2], sx = shape[k + 3], sy = shape[k + 4], sz = shape[k + 5];
+      const m = 16 * i; // column-major
+      out[m] = r00 * sx; out[m + 1] = r10 * sx; out[m + 2] = r20 * sx; out[m + 3] = 0;
+      out[m + 4] = r01 * sy; out[m + 5] = r11 * sy; out[m + 6] = r21 * sy; out[m + 7] = 0;
+      out[m + 8] = r02 * sz; out[m + 9] = r12 * sz; out[m + 10] = r22 * sz; out[m + 11] = 0;
+      out[m + 12] = p.x + r00 * cx + r01 * cy + r02 * cz;
+      out[m + 13] = p.y + r10 * cx + r11 * cy + r12 * cz;
+      out[m + 14] = p.z + r20 * cx + r21 * cy + r22 * cz;
+      out[m + 15] = 1;
     }
     this.bodies.instanceMatrix.needsUpdate = true;
-    this.markers.instanceMatrix.needsUpdate = true;
-    this.bodies.computeBoundingSphere();
+    if (this.markers.visible) {
+      const mk = this.markers.instanceMatrix.array;
+      for (let b = 0; b < this.model.nbodies; ++b) {
+        poseAt(view, offset, b, p, null);
+        const m = 16 * b; // identity rotation, set once in setModel
+        mk[m + 12] = p.x;
+        mk[m + 13] = p.y;
+        mk[m + 14] = p.z;
+      }
+      this.markers.instanceMatrix.needsUpdate = true;
+    }
   }
 
-  /// Aim the camera at the bodies (poses in core coordinates).
-  frameAll(poses) {
+  /// Aim the camera at the bodies: `count` poses at `offset` in `view` (core coordinates).
+  frameAll(view, offset, count) {
     const box = new THREE.Box3();
     const p = new THREE.Vector3();
-    for (let b = 0; b < poses.length / POSE_STRIDE; ++b) {
-      poseAt(poses, 0, b, p, null);
+    for (let b = 0; b < count; ++b) {
+      poseAt(view, offset, b, p, null);
       box.expandByPoint(p);
     }
     box.expandByScalar(0.6);
@@ -189,6 +212,7 @@ export class Viewer {
     const rect = this.renderer.domElement.getBoundingClientRect();
     const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
     this.raycaster.setFromCamera(ndc, this.camera);
+    this.bodies.computeBoundingSphere(); // (the instances move every frame; only picking needs it)
     const hits = this.raycaster.intersectObject(this.bodies, false);
     if (!hits.length) return null;
     const hit = hits[0];
@@ -218,7 +242,7 @@ export class Viewer {
       this.arrow.visible = false;
       return;
     }
-    const dir = new THREE.Vector3(force[0], force[1], force[2]);
+    const dir = _dir.set(force[0], force[1], force[2]);
     const n = dir.length();
     if (n < 1e-9) {
       this.arrow.visible = false;

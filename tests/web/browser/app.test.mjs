@@ -103,6 +103,7 @@ test('clicking a segment selects its joint; a locked joint is highlighted in the
   await until(page, () => document.querySelector('#joint-select').selectedOptions[0]?.textContent === 'h0/l_knee');
   const mode = page.locator('select.dof-mode[data-dof="h0/l_knee_flexion"]');
   await mode.selectOption('locked');
+  await page.evaluate(() => window.anthrodyn.settled()); // the worker has handled the change
   assert.equal(await page.evaluate(() => window.anthrodyn.sim.isLocked('h0/l_knee_flexion')), true);
   assert.equal(await page.evaluate(() => window.anthrodyn.activeDofs()), 38);
   assert.ok(await page.locator('.dof-row.locked[data-dof-name="h0/l_knee_flexion"]').isVisible());
@@ -117,6 +118,7 @@ test('switching the algorithm keeps the run going', async () => {
   const algo = page.locator('.lil-gui .controller').filter({ hasText: 'algorithm' }).locator('select');
   for (const name of ['lagrange', 'aba']) {
     await algo.selectOption(name);
+    await page.evaluate(() => window.anthrodyn.settled()); // the worker has handled the change
     assert.equal(await page.evaluate(() => window.anthrodyn.sim.algorithm()), name);
     const t = await page.evaluate(() => window.anthrodyn.time());
     await until(page, (t0) => window.anthrodyn.time() > t0 + 0.1, t);
@@ -206,6 +208,7 @@ test('scenario presets run from the Scenario menu', async () => {
   const preset = page.locator('.lil-gui .controller').filter({ hasText: 'preset' }).locator('select');
   for (const name of ['somersault', 'astronaut']) {
     await preset.selectOption(name);
+    await page.evaluate(() => window.anthrodyn.settled()); // the worker has handled the change
     assert.equal(await page.evaluate(() => window.anthrodyn.sim.scenario()), name);
     await until(page, () => window.anthrodyn.time() > 0.2 || window.anthrodyn.error());
     assert.equal(await page.evaluate(() => window.anthrodyn.error()), null);
@@ -220,6 +223,7 @@ test('screenshot of the running app with several humans', async () => {
   const { page, errors } = await openApp(env, '?humans=6');
   await until(page, () => window.anthrodyn.humans() === 6);
   await page.locator('.lil-gui .controller').filter({ hasText: 'preset' }).locator('select').selectOption('astronaut');
+  await page.evaluate(() => window.anthrodyn.settled()); // the worker has handled the change
   await page.evaluate(() => window.anthrodyn.app.selectBody(window.anthrodyn.bodyIndex('h0/r_upper_arm')));
   await until(page, () => window.anthrodyn.time() > 1.2 || window.anthrodyn.error(), null, 90000);
   assert.equal(await page.evaluate(() => window.anthrodyn.error()), null);

@@ -250,3 +250,36 @@ test('scenario presets: the five core presets run for the current number of huma
   throwsWith(() => M.scenarioDescription('moonwalk'), /moonwalk/);
   s.delete();
 });
+
+test('controlTargets: every DOF\'s controlTarget in one array (locked DOFs: the locked value)', () => {
+  const s = new M.Simulation();
+  s.setControl('h0/r_knee_flexion', 'torque', 3.5);
+  s.setControl('h0/l_knee_flexion', 'angle', 0.4);
+  const q = s.q();
+  q[s.dofQIndex()[s.dofIndex('h0/r_elbow_flexion')]] = 0.7;
+  s.setState(q, s.v());
+  s.lock('h0/r_elbow_flexion');
+  const t = s.controlTargets();
+  assert.ok(t instanceof Float64Array);
+  assert.equal(t.length, 39);
+  for (let d = 0; d < 39; ++d) assert.equal(t[d], s.controlTarget(d), `DOF ${d}`);
+  assert.equal(t[s.dofIndex('h0/r_knee_flexion')], 3.5);
+  assert.equal(t[s.dofIndex('h0/r_elbow_flexion')], 0.7);
+  s.delete();
+});
+
+test('modelJson: the scene model as the core\'s JSON model file', () => {
+  const s = new M.Simulation();
+  s.setHumanCount(2);
+  const j = JSON.parse(s.modelJson());
+  assert.equal(j.format, 'anthrodyn-model');
+  assert.equal(j.bodies.length, 32);
+  assert.deepEqual(j.bodies.map((b) => b.name), s.bodyNames());
+  assert.equal(j.bodies[0].joint.type, 'free');
+  assert.equal(j.bodies[0].parent, null);
+  assert.equal(j.bodies[16].parent, null, 'human 1 is its own tree');
+  const masses = s.bodyMasses();
+  j.bodies.forEach((b, i) => assert.equal(b.mass, masses[i], b.name));
+  assert.deepEqual(j.gravity, [0, 0, -9.81]);
+  s.delete();
+});
