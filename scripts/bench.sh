@@ -9,8 +9,10 @@
 #    scalar, and -msimd128 unless BENCH_SIMD=0);
 # 2. runs the Google Benchmark cases Fig1/* and Scale/* (native-bench/bench_scaling.cpp) ->
 #    DIR/bench.json; native-bench/fig1.mjs -> DIR/fig1.csv, DIR/fig1.svg, DIR/fig1_fit.json;
-# 3. runs the portable harness natively and under Node -> DIR/portable_*.jsonl;
-# 4. writes DIR/summary.md (machine, load, fit, ratios, wasm/native table) and prints it.
+# 3. runs the portable harness natively and under Node -> DIR/portable_*.jsonl, and ours
+#    against MuJoCo's WebAssembly build (npm @mujoco/mujoco, a dev dependency) in one Node
+#    process (native-bench/portable/mujoco_wasm.mjs) -> DIR/portable_mujoco.jsonl;
+# 4. writes DIR/summary.md (machine, load, fit, ratios, wasm/native and MuJoCo tables) and prints it.
 #
 # --quick: K <= 10, --benchmark_min_time=0.01, short portable batches: a smoke run for CI
 # that finishes in well under a minute once built (the builds are not counted; the run
@@ -89,7 +91,7 @@ if command -v emcmake >/dev/null && command -v emcc >/dev/null && command -v nod
     emcmake cmake -S . -B $WASM_BUILD -DCMAKE_BUILD_TYPE=Release \
       -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
-  wasm_targets=(anthrodyn_portable_bench)
+  wasm_targets=(anthrodyn_portable_bench anthrodyn_wasm)  # anthrodyn_wasm: the module, for the MuJoCo case
   if [ "${BENCH_SIMD:-1}" != 0 ]; then wasm_targets+=(anthrodyn_portable_bench_simd); fi
   cmake --build $WASM_BUILD -j"$JOBS" --target "${wasm_targets[@]}"
   WASM=1
@@ -115,7 +117,7 @@ node native-bench/fig1.mjs "$OUT/bench.json" "$OUT/fig1.csv" "$OUT/fig1.svg" "$O
 
 stage "portable harness, native"
 "$PORTABLE_NATIVE" "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_native.jsonl" || fail=1
-rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_simd.jsonl"
+rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_simd.jsonl" "$OUT/portable_mujoco.jsonl"
 if [ "$WASM" = 1 ]; then
   stage "portable harness, WebAssembly under Node $(node --version)"
   node $WASM_BUILD/wasm/anthrodyn_portable_bench.js "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_wasm.jsonl" || fail=1
@@ -123,6 +125,13 @@ if [ "$WASM" = 1 ]; then
     stage "portable harness, WebAssembly -msimd128"
     node $WASM_BUILD/wasm/anthrodyn_portable_bench_simd.js "${PORTABLE_ARGS[@]}" --label wasm_simd128 \
       | tee "$OUT/portable_wasm_simd.jsonl" || fail=1
+  fi
+  if [ -f node_modules/@mujoco/mujoco/mujoco.wasm ]; then
+    stage "ours against MuJoCo's WebAssembly build (@mujoco/mujoco) under Node"
+    node native-bench/portable/mujoco_wasm.mjs "${PORTABLE_ARGS[@]}" --wasm-dir "$WASM_BUILD/wasm" \
+      | tee "$OUT/portable_mujoco.jsonl" || fail=1
+  else
+    echo "bench: node_modules/@mujoco/mujoco missing (npm ci): the MuJoCo comparison is skipped"
   fi
 fi
 RUN_S=$(awk -v a="$RUN_START" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')

@@ -1,6 +1,7 @@
 // Summary of one scripts/bench.sh run: DIR/summary.md from DIR/bench.json (Google
-// Benchmark), DIR/fig1_fit.json (native-bench/fig1.mjs) and DIR/portable_*.jsonl (the
-// portable harness natively and under Node). Prints the Markdown; exit 1 if any case
+// Benchmark), DIR/fig1_fit.json (native-bench/fig1.mjs), DIR/portable_*.jsonl (the
+// portable harness natively and under Node) and DIR/portable_mujoco.jsonl (ours against
+// MuJoCo's WebAssembly build, native-bench/portable/mujoco_wasm.mjs). Prints the Markdown; exit 1 if any case
 // reported an error. Machine details come from BENCH_* environment variables set by
 // scripts/bench.sh. Targets are REPORTED (met / not met), never asserted.
 //
@@ -124,6 +125,35 @@ if (!wasm.length) {
   lines.push(`wasm/native: geometric mean ${gmean(ratios).toFixed(2)}, range ${Math.min(...ratios).toFixed(2)}–${Math.max(...ratios).toFixed(2)}; ` +
     `target ≤ 1.6 on every case ${yes(Math.max(...ratios) <= 1.6)}` +
     (sratios.length ? `; with -msimd128: geometric mean ${gmean(sratios).toFixed(2)}, range ${Math.min(...sratios).toFixed(2)}–${Math.max(...sratios).toFixed(2)}` : '') + '.');
+}
+lines.push('');
+
+// ---- ours against MuJoCo's WebAssembly build ---------------------------------------------------
+const mjRows = jsonl('portable_mujoco.jsonl');
+for (const r of mjRows)
+  if (r.error) {
+    console.error(`error: ${r.label} ${r.case} K=${r.K}: ${r.error}`);
+    ++errors;
+  }
+lines.push('## Ours against MuJoCo in WebAssembly (@mujoco/mujoco, one Node process: median CPU time of one step)');
+lines.push('');
+if (!mjRows.length) {
+  lines.push('Skipped (no @mujoco/mujoco in node_modules, or no wasm module).');
+} else {
+  const per = new Map(mjRows.filter((r) => r.ns !== undefined).map((r) => [`${r.label}/${r.case}/${r.K}`, r]));
+  const version = mjRows.find((r) => r.version)?.version ?? '?';
+  lines.push(`MuJoCo ${version}; the same K humans (16 bodies, hinges per joint in one MJCF body, free pelvis), constraints and contacts off, dt = 1 ms; accelerations checked first.`);
+  lines.push('');
+  lines.push('| case | K | ours per human | MuJoCo per human | ours / MuJoCo | accel rel. diff |');
+  lines.push('|---|---:|---:|---:|---:|---:|');
+  const euler = [];
+  for (const r of mjRows.filter((x) => x.ratio !== undefined)) {
+    const o = per.get(`wasm_ours/${r.case}/${r.K}`), m = per.get(`wasm_mujoco/${r.case}/${r.K}`);
+    if (r.case === 'Step_Euler') euler.push(r.ratio);
+    lines.push(`| ${r.case} | ${r.K} | ${fmt(o?.ns_per_human)} | ${fmt(m?.ns_per_human)} | ${r.ratio.toFixed(2)} | ${r.accel_rel_diff.toExponential(1)} |`);
+  }
+  lines.push('');
+  if (euler.length) lines.push(`Euler step, ours ≤ 0.5× MuJoCo's at every K: ${yes(Math.max(...euler) <= 0.5)} (${Math.min(...euler).toFixed(2)}–${Math.max(...euler).toFixed(2)}×).`);
 }
 lines.push('');
 const md = lines.join('\n');
