@@ -21,9 +21,11 @@
 // body origin, WORLD frame; w, BODY frame]; ours [w; v] both in the body frame: qvel_lin =
 // R v_b, and back dv_b/dt = R^T qacc_lin - w x v_b, dw_b/dt = qacc_ang. DOFs by name.
 //
-// Check before racing: body positions after kinematics, and the accelerations of the first
-// step (ours: the Simulator's qdd; MuJoCo: qacc after mj_forward) must agree to 1e-9
-// relative, else the case is not timed (an "error" line, exit status 1).
+// Check before racing: the world positions and velocities of every body origin, and the
+// accelerations of the first step (ours: the Simulator's qdd; MuJoCo: qacc after
+// mj_forward) must agree to 1e-9 relative, else the case is not timed (an "error" line,
+// exit status 1). (Accelerations alone would not see a wrong free-joint linear velocity:
+// a uniform translation does not change them.)
 //
 // Timed: one step per call from JavaScript for both (sim.step(1); mj_step(m, d)) from the
 // checked state with the torques set to zero (see setUp), both reset to it every 1000 steps. Batches alternate between the engines (so both see
@@ -199,7 +201,7 @@ function setUp(ours, mj, K, integrator) {
   m.opt.timestep = DT;
   const d = new mj.MjData(m);
   if (m.nv !== nv) throw new Error(`MuJoCo nv = ${m.nv}, ours ${nv}`);
-  const JOINT = mj.mjtObj.mjOBJ_JOINT.value, BODY = mj.mjtObj.mjOBJ_BODY.value;
+  const JOINT = mj.mjtObj.mjOBJ_JOINT.value, BODY = mj.mjtObj.mjOBJ_BODY.value, XBODY = mj.mjtObj.mjOBJ_XBODY.value;
   const qposadr = m.jnt_qposadr, dofadr = m.jnt_dofadr;
   const qpos = d.qpos, qvel = d.qvel, qfrc = d.qfrc_applied;
   const vmap = []; // [our dof, MuJoCo dof] of scalar DOFs
@@ -246,6 +248,20 @@ function setUp(ours, mj, K, integrator) {
     }
   }
   const poseDiff = Math.sqrt(e2 / n2);
+  // velocities of every body origin (world): the joint rates and the free-joint velocity map
+  let ev = 0, nvel = 0;
+  const res = new mj.DoubleBuffer(6); // (its README shows new DoubleBuffer([...]) and getView(): the API has a size and GetView())
+  for (let b = 0; b < nb; ++b) {
+    const id = mj.mj_name2id(m, BODY, model.bodies[b].name);
+    mj.mj_objectVelocity(m, d, XBODY, id, res, 0); // [w; v] of the body frame's origin (XBODY; BODY: the CoM), world
+    const vm = res.GetView(), vo = sim.bodyPoint(b, [0, 0, 0]);
+    for (let k = 0; k < 3; ++k) {
+      ev += (vm[3 + k] - vo[3 + k]) ** 2;
+      nvel += vo[3 + k] ** 2;
+    }
+  }
+  res.delete();
+  const velDiff = Math.sqrt(ev / nvel);
   const qacc = d.qacc;
   const aMj = new Float64Array(nv);
   for (const [k, a] of vmap) aMj[k] = qacc[a];
@@ -268,8 +284,9 @@ function setUp(ours, mj, K, integrator) {
   }
   const accelDiff = Math.sqrt(ea / na);
   sim.reset();
-  if (!(poseDiff <= AGREE && accelDiff <= AGREE))
-    throw new Error(`ours and MuJoCo disagree: body positions ${poseDiff.toExponential(2)}, accelerations ${accelDiff.toExponential(2)} (relative; limit ${AGREE})`);
+  if (!(poseDiff <= AGREE && velDiff <= AGREE && accelDiff <= AGREE))
+    throw new Error(`ours and MuJoCo disagree: body positions ${poseDiff.toExponential(2)}, velocities ${velDiff.toExponential(2)}, ` +
+      `accelerations ${accelDiff.toExponential(2)} (relative; limit ${AGREE})`);
 
   // Timed from the same state with the torques set to zero (still torque controls in ours,
   // still qfrc_applied in MuJoCo): constant torques of 10 N m on a hand spin it up to a
@@ -284,7 +301,7 @@ function setUp(ours, mj, K, integrator) {
   };
   resetMj();
   return {
-    nv, poseDiff, accelDiff,
+    nv, poseDiff, velDiff, accelDiff,
     ours: () => {
       sim.step(1);
       if (++ns === RESET_EVERY) { sim.reset(); ns = 0; }
@@ -353,7 +370,8 @@ for (const integrator of ['euler', 'rk4']) {
     console.log(JSON.stringify({
       label: 'mujoco_wasm', case: name, K, dof: c.nv, ratio: +(out.ours.ns / out.mujoco.ns).toFixed(3),
       wall_ratio: +(out.ours.wall / out.mujoco.wall).toFixed(3),
-      pose_rel_diff: +c.poseDiff.toExponential(2), accel_rel_diff: +c.accelDiff.toExponential(2),
+      pose_rel_diff: +c.poseDiff.toExponential(2), vel_rel_diff: +c.velDiff.toExponential(2),
+      accel_rel_diff: +c.accelDiff.toExponential(2),
     }));
     c.free();
   }

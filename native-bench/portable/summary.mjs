@@ -142,15 +142,16 @@ if (!mjRows.length) {
 } else {
   const per = new Map(mjRows.filter((r) => r.ns !== undefined).map((r) => [`${r.label}/${r.case}/${r.K}`, r]));
   const version = mjRows.find((r) => r.version)?.version ?? '?';
-  lines.push(`MuJoCo ${version}; the same K humans (16 bodies, hinges per joint in one MJCF body, free pelvis), constraints and contacts off, dt = 1 ms; accelerations checked first.`);
+  lines.push(`MuJoCo ${version}; the same K humans (16 bodies, hinges per joint in one MJCF body, free pelvis), constraints and contacts off, dt = 1 ms; body positions, velocities and accelerations checked first.`);
   lines.push('');
-  lines.push('| case | K | ours per human | MuJoCo per human | ours / MuJoCo | accel rel. diff |');
+  lines.push('| case | K | ours per human | MuJoCo per human | ours / MuJoCo | rel. diff: positions, velocities, accelerations |');
   lines.push('|---|---:|---:|---:|---:|---:|');
   const euler = [];
   for (const r of mjRows.filter((x) => x.ratio !== undefined)) {
     const o = per.get(`wasm_ours/${r.case}/${r.K}`), m = per.get(`wasm_mujoco/${r.case}/${r.K}`);
     if (r.case === 'Step_Euler') euler.push(r.ratio);
-    lines.push(`| ${r.case} | ${r.K} | ${fmt(o?.ns_per_human)} | ${fmt(m?.ns_per_human)} | ${r.ratio.toFixed(2)} | ${r.accel_rel_diff.toExponential(1)} |`);
+    const e = (x) => (x === undefined ? '–' : x.toExponential(1));
+    lines.push(`| ${r.case} | ${r.K} | ${fmt(o?.ns_per_human)} | ${fmt(m?.ns_per_human)} | ${r.ratio.toFixed(2)} | ${e(r.pose_rel_diff)}, ${e(r.vel_rel_diff)}, ${e(r.accel_rel_diff)} |`);
   }
   lines.push('');
   if (euler.length) lines.push(`Euler step, ours ≤ 0.5× MuJoCo's at every K: ${yes(Math.max(...euler) <= 0.5)} (${Math.min(...euler).toFixed(2)}–${Math.max(...euler).toFixed(2)}×).`);
