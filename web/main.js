@@ -26,7 +26,6 @@ const SETTERS = {
   tracking: 'setTrackingTimeConstant',
   solver: 'setAccelerationSolver',
 };
-const TIMING_SAMPLES = 256; // per-frame timings kept for tests/web/perf.mjs
 
 // scratch (core coordinates): nothing is allocated per frame
 const bodyPosition = new THREE.Vector3();
@@ -41,14 +40,14 @@ class App {
     this.playing = false; // what the page asked for (the worker confirms in its status)
     this.playRequest = 0; // id of the last play/pause request
     this.error = null;
-    this.frames = 0; // display frames drawn
+    this.frames = 0; // animation-frame callbacks run
+    this.drawn = 0; // ... of which drew (the viewer draws only what changed)
     this.frame = new Frame(); // the frame on screen
     this.hasFrame = false;
     this.reframe = true;
     this.drag = null;
     this.selectedBody = 0;
     this.followBody = 0;
-    this.timing = { work: new Float64Array(TIMING_SAMPLES), render: new Float64Array(TIMING_SAMPLES), n: 0 };
     const st = this.state.settings;
     this.settings = {
       speed: this.state.speed,
@@ -330,20 +329,14 @@ class App {
 
   // ---- the loop ---------------------------------------------------------------------------
   tick() {
-    const t0 = performance.now();
     if (this.mocap.active) {
-      this.tickMocap(t0);
+      this.tickMocap(performance.now());
     } else {
       const f = this.bridge.takeFrame(this.frame); // (the bridge drops frames of older models)
       if (f) this.show(f);
       if (this.hasFrame && this.frames % 10 === 0) this.hud(this.frame);
     }
-    const t1 = performance.now();
-    this.viewer.render();
-    const t2 = performance.now();
-    const k = this.timing.n++ % TIMING_SAMPLES;
-    this.timing.work[k] = t1 - t0;
-    this.timing.render[k] = t2 - t1;
+    if (this.viewer.render()) ++this.drawn;
     this.frames++;
     requestAnimationFrame(() => this.tick());
   }
@@ -454,6 +447,7 @@ function installTestHook(app) {
     activeDofs: () => b.state.activeDofs,
     humans: () => b.model.humans,
     frames: () => app.frames,
+    drawn: () => app.drawn,
     /// Asked to run, or not yet confirmed stopped by the worker.
     playing: () => app.playing || b.state.playing,
     error: () => app.error,

@@ -223,6 +223,7 @@ export class PhysicsHost {
     const msg = {
       type: 'status',
       command: this.command,
+      at: this.wallClock(), // [ms since the epoch], as the frames' filledAt
       playing: this.playing,
       speed: this.speed,
       time: s.time(),
@@ -357,14 +358,19 @@ export class PhysicsHost {
   // ---- frames ------------------------------------------------------------------------------------
   recycle(buffer) {
     if (buffer.byteLength === this.liveBytes && this.pool.length < FRAME_POOL) this.pool.push(buffer);
-    if (this.frameDue) this.maybeFrame(true);
+    if (this.frameDue) this.maybeFrame(false);
   }
 
-  /// Post a frame if one is wanted (force: the state changed) and a buffer is free.
+  /// Post a frame if one is wanted and a buffer is free. force: the state changed (a
+  /// command): post at once, even with the last free buffer; running frames leave one free
+  /// buffer in reserve for that, so a command's effect is never held up by frames still at
+  /// the page (whose thread may be busy drawing).
   maybeFrame(force) {
     if (force) this.frameDue = true;
     const now = this.now();
     if (!this.frameDue && now - this.lastPost < FRAME_MIN_MS) return;
+    const free = this.pool.length + (FRAME_POOL - this.live);
+    if (!this.frameDue && free < 2) return;
     let buf = this.pool.pop();
     if (!buf && this.live < FRAME_POOL) {
       buf = new ArrayBuffer(8 * this.frameLength); // the pool of this size, made once

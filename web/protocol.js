@@ -15,7 +15,7 @@
 // worker -> page:
 //   ready   {populations, scenarios, descriptions}  once, first
 //   model   {version, model, humans, ranges, layout, cause}  after every rebuild (and at start)
-//   status  {command, playing, speed, time, activeDofs, settings, scenario, controls?}
+//   status  {command, at, playing, speed, time, activeDofs, settings, scenario, controls?}
 //           after every command and state change; `controls` = {modes, targets} of every DOF
 //           when they may have changed
 //   reply   {id, ok, value | error}  to every message with an id, after its model/status
@@ -44,8 +44,9 @@ export const HEADER = Object.freeze({
   length: 16,
 });
 
-/// Frame buffers per model (worker-owned; at most two stay at the page).
-export const FRAME_POOL = 3;
+/// Frame buffers per model (worker-owned; at most two stay at the page, one is kept free for
+/// the frame after a command).
+export const FRAME_POOL = 4;
 
 /// Control modes in the order of the `controls.modes` codes (Uint8Array).
 export const MODES = Object.freeze(['free', 'torque', 'locked', 'angle', 'velocity', 'acceleration']);

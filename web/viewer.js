@@ -1,6 +1,13 @@
 // The three.js viewer: one instanced ellipsoid per body (Model::visuals), a joint marker at
 // every body origin (the proximal joint centre), ground grid, axes and an orbit camera.
 //
+// Draws only when something changed (new poses, colours, the camera, the size): an
+// unchanged scene costs nothing. On a software WebGL renderer (SwiftShader, llvmpipe: no
+// GPU, e.g. headless Chromium with --disable-gpu) every pixel and vertex is shaded on the
+// CPU and, with software compositing, the page's thread waits for each drawn frame; there
+// the viewer draws cheaper (no multisampling, Lambert instead of physically based shading,
+// coarser ellipsoids). `?quality=high` / `?quality=low` in the URL forces either.
+//
 // The core is z-up, three.js is y-up. The conversion lives in ONE place: `this.core`, a
 // group rotated -90 deg about x, holds everything given in core coordinates. Poses go into
 // it unchanged; picking converts hit points back with core.worldToLocal.
@@ -16,11 +23,30 @@ const MARKER = new THREE.Color(0x868e96);
 // scratch of update(), follow() and showArrow(): nothing is allocated per frame
 const _p = new THREE.Vector3(), _q = new THREE.Quaternion();
 const _w = new THREE.Vector3(), _dir = new THREE.Vector3();
+const DAMPING_SETTLE_MS = 3000; // the orbit controls' damping (factor 0.05 per frame) is done by then
+
+/// The WebGL renderer's name, and whether it is a software rasteriser.
+export function probeRenderer() {
+  try {
+    const c = document.createElement('canvas');
+    const gl = c.getContext('webgl2') || c.getContext('webgl');
+    if (!gl) return { name: 'none', software: false };
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return { name, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
+  } catch (e) {
+    return { name: 'unknown', software: false };
+  }
+}
 
 export class Viewer {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.gpu = probeRenderer();
+    const q = new URLSearchParams(location.search).get('quality');
+    this.low = q === 'low' || (q !== 'high' && this.gpu.software);
+    this.renderer = new THREE.WebGLRenderer({ antialias: !this.low, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     this.renderer.setSize(container.clientWidth, container.clientHeight);
     container.appendChild(this.renderer.domElement);
@@ -32,6 +58,13 @@ export class Viewer {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 1, 0);
     this.controls.enableDamping = true;
+    this.dirty = true; // draw at the next render()
+    this.controls.addEventListener('change', () => { this.dirty = true; });
+    // The controls need update() only while the user moves the camera and while its
+    // damping settles afterwards (an idle update() costs allocations in three.js).
+    this.controlsUntil = 0;
+    this.controls.addEventListener('start', () => { this.controlsUntil = Infinity; });
+    this.controls.addEventListener('end', () => { this.controlsUntil = performance.now() + DAMPING_SETTLE_MS; });
 
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x334455, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.8);
@@ -42,6 +75,7 @@ export class Viewer {
     this.core = new THREE.Group();
     this.core.rotation.x = -Math.PI / 2;
     this.scene.add(this.core);
+    this.core.updateMatrixWorld(); // (constant: coreToWorld reads it without updating)
 
     this.grid = new THREE.GridHelper(20, 40, 0x556070, 0x303840); // the core's z = 0 plane
     this.scene.add(this.grid);
@@ -65,6 +99,7 @@ export class Viewer {
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.renderer.setSize(w, h);
+    this.dirty = true;
   }
 
   /// (Re)create the meshes for a model description from the bridge.
@@ -86,16 +121,17 @@ export class Viewer {
       this.visualShape.set(v.center, 6 * i);
       this.visualShape.set(v.semiAxes, 6 * i + 3);
     });
-    // coarser ellipsoids for crowds: 100 humans are 1600 instances
-    const geo = model.humans > 20 ? new THREE.SphereGeometry(1, 14, 10) : new THREE.SphereGeometry(1, 24, 16);
-    const mat = new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.05 });
+    // coarser ellipsoids for crowds (100 humans are 1600 instances) and for software GL
+    const [ws, hs] = model.humans > 20 ? (this.low ? [8, 6] : [14, 10]) : this.low ? [16, 12] : [24, 16];
+    const geo = new THREE.SphereGeometry(1, ws, hs);
+    const mat = this.low ? new THREE.MeshLambertMaterial() : new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.05 });
     this.bodies = new THREE.InstancedMesh(geo, mat, Math.max(1, this.visualBodies.length));
     this.bodies.count = this.visualBodies.length;
     this.bodies.frustumCulled = false;
     this.core.add(this.bodies);
 
-    const mgeo = new THREE.SphereGeometry(0.018, 12, 8);
-    const mmat = new THREE.MeshStandardMaterial({ roughness: 0.4 });
+    const mgeo = this.low ? new THREE.SphereGeometry(0.018, 8, 6) : new THREE.SphereGeometry(0.018, 12, 8);
+    const mmat = this.low ? new THREE.MeshLambertMaterial() : new THREE.MeshStandardMaterial({ roughness: 0.4 });
     this.markers = new THREE.InstancedMesh(mgeo, mmat, Math.max(1, model.nbodies));
     this.markers.count = model.nbodies;
     this.markers.frustumCulled = false;
@@ -132,6 +168,7 @@ export class Viewer {
     }
     if (this.bodies.instanceColor) this.bodies.instanceColor.needsUpdate = true;
     if (this.markers.instanceColor) this.markers.instanceColor.needsUpdate = true;
+    this.dirty = true;
   }
 
   /// Place every body from the poses (7 per body, core world frame, pose.js) starting at
@@ -160,6 +197,7 @@ export class Viewer {
       out[m + 15] = 1;
     }
     this.bodies.instanceMatrix.needsUpdate = true;
+    this.dirty = true;
     if (this.markers.visible) {
       const mk = this.markers.instanceMatrix.array;
       for (let b = 0; b < this.model.nbodies; ++b) {
@@ -191,6 +229,7 @@ export class Viewer {
     const dir = new THREE.Vector3(1, 0.55, 1).normalize();
     this.camera.position.copy(c).addScaledVector(dir, r / Math.sin((this.camera.fov * Math.PI) / 360));
     this.controls.update();
+    this.dirty = true;
   }
 
   /// Keep the camera's offset to a moving point (a THREE.Vector3 in core coordinates): the
@@ -202,8 +241,10 @@ export class Viewer {
       this.followInit = true;
       return;
     }
+    if (delta.x === 0 && delta.y === 0 && delta.z === 0) return;
     this.controls.target.add(delta);
     this.camera.position.add(delta);
+    this.dirty = true;
   }
 
   /// Body under a client (CSS pixel) position: {body, pointCore} or null.
@@ -233,18 +274,20 @@ export class Viewer {
 
   /// Core-frame point (a THREE.Vector3) -> three.js world point, into `out`.
   coreToWorld(p, out = new THREE.Vector3()) {
-    return this.core.localToWorld(out.copy(p));
+    return out.copy(p).applyMatrix4(this.core.matrixWorld);
   }
 
   /// Draw the drag force as an arrow from `from` along `force` (core coordinates).
   showArrow(from, force, length) {
     if (!from) {
+      if (this.arrow.visible) this.dirty = true;
       this.arrow.visible = false;
       return;
     }
     const dir = _dir.set(force[0], force[1], force[2]);
     const n = dir.length();
     if (n < 1e-9) {
+      if (this.arrow.visible) this.dirty = true;
       this.arrow.visible = false;
       return;
     }
@@ -252,10 +295,16 @@ export class Viewer {
     this.arrow.setDirection(dir.divideScalar(n));
     this.arrow.setLength(Math.max(length, 0.05), 0.08, 0.05);
     this.arrow.visible = true;
+    this.dirty = true;
   }
 
+  /// Draw, if anything changed since the last draw (the orbit controls' damping counts).
+  /// Returns whether it drew.
   render() {
-    this.controls.update();
+    if (performance.now() < this.controlsUntil) this.controls.update(); // (fires 'change' while the camera moves)
+    if (!this.dirty) return false;
+    this.dirty = false;
     this.renderer.render(this.scene, this.camera);
+    return true;
   }
 }

@@ -1,58 +1,322 @@
-// Throughput of the wasm simulator in headless Chromium (not a test: prints numbers).
-//   node tests/web/perf.mjs            (after scripts/web.sh build)
-// For 1, 10 and 100 standing humans (fresh scene each time) at dt = 1 ms, ABA:
-//  * physics only: sim-seconds per wall-second of sim.step in a loop, RK4 and Euler, with
-//    joint limits on (the default: knees and elbows of a standing human sit at a limit, so
-//    those DOFs are prescribed) and off;
-//  * the app: real-time factor at speed 1 while rendering (RK4, limits on), and its fps.
-import { start, openApp } from './browser/helpers.mjs';
+// Performance of the app in headless Chromium (not a test: prints numbers; docs/benchmarks.md,
+// "Browser"). Measures this build (dist/, physics in a Web Worker) and, with --before DIR,
+// an older build of the page (e.g. main's dist/, physics on the page's main thread) in the
+// same run, interleaved measurement by measurement so that both see the same machine load.
+//
+//   node tests/web/perf.mjs [--before DIR] [--humans 1,10,100] [--quick] [--json FILE]
+//
+// Per build, for 1, 10, 100 standing humans (a fresh scene each time; dt = 1 ms, ABA, joint
+// limits on: the app's defaults), RK4 and Euler:
+//  * physics only: sim-seconds per wall-second of sim.step in a loop (after: in the worker,
+//    the `bench` message; before: on the page) after a 0.3 s warm-up;
+//  * the app playing at speed 4 (the slider's maximum: as fast as it can while rendering)
+//    and at speed 1: sim-seconds per wall-second and display frames per second.
+// At 100 humans, RK4, speed 1:
+//  * the page's own per-frame work: the time of each animation-frame callback minus the
+//    WebGL submission (viewer.render) minus the physics it ran (before: sim.step);
+//    median / 95th percentile / max, and the submission time itself (GPU time is not seen);
+//  * JavaScript allocation on the page: the V8 sampling heap profiler (CDP), bytes per
+//    frame under the frame callback, and the page's whole allocation rate;
+//  * input to visible response: real mouse clicks on a joint slider (CDP input events);
+//    from the pointerdown's timestamp to the end of the first frame callback that drew a
+//    state including the change (after: a frame whose header names the command; before:
+//    the next frame, which stepped with it).
+import fs from 'node:fs';
+import { start } from './browser/helpers.mjs';
+import { serve } from './static-server.mjs';
+
+const args = process.argv.slice(2);
+const opt = (name, dflt) => {
+  const i = args.indexOf(name);
+  return i >= 0 && i + 1 < args.length ? args[i + 1] : dflt;
+};
+const QUICK = args.includes('--quick');
+const HUMANS = opt('--humans', QUICK ? '1,10' : '1,10,100').split(',').map(Number);
+const BEFORE = opt('--before', null);
+const JSON_OUT = opt('--json', null);
+const PHYS_S = QUICK ? 0.5 : 1.5;
+const APP_SETTLE_MS = 1000, APP_MS = QUICK ? 2000 : 4000;
+const CLICKS = QUICK ? 4 : 10;
+const LOAD = () => fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
 
 const env = await start();
-const { page } = await openApp(env);
-const rows = [];
-for (const n of [1, 10, 100]) {
-  const r = await page.evaluate(async (n) => {
-    const a = window.anthrodyn;
-    a.play(false);
-    const sim = a.sim;
-    const fresh = () => {
-      sim.setHumans(Array.from({ length: n }, () => ({})));
-      sim.setTimeStep(0.001);
-    };
-    const out = { humans: n, dof: 39 * n };
-    for (const limits of [true, false]) {
-      for (const integ of ['rk4', 'euler']) {
-        fresh();
-        sim.setLimitsEnabled(limits);
-        sim.setIntegrator(integ);
-        sim.step(5); // warm up (JIT tiers)
-        let steps = 0;
-        const t0 = performance.now();
-        while (performance.now() - t0 < 1500) { sim.step(5); steps += 5; }
-        const wall = (performance.now() - t0) / 1000;
-        out[`${integ}_${limits ? 'limits' : 'nolimits'}`] = { simPerWall: (steps * 0.001) / wall, usPerStep: (wall * 1e6) / steps };
-      }
-    }
-    fresh();
-    sim.setLimitsEnabled(true);
-    sim.setIntegrator('rk4');
-    a.app.onModelChanged(true);
-    a.play(true);
-    await new Promise((r) => setTimeout(r, 1000)); // settle the step budget
-    const s0 = sim.time(), w0 = performance.now(), f0 = a.frames();
-    await new Promise((r) => setTimeout(r, 4000));
-    const w = (performance.now() - w0) / 1000;
-    out.appRtf = (sim.time() - s0) / w;
-    out.appFps = (a.frames() - f0) / w;
-    a.play(false);
-    return out;
-  }, n);
-  rows.push(r);
-  console.log(JSON.stringify(r));
+const builds = [];
+if (BEFORE) {
+  const server = await serve(BEFORE);
+  builds.push({ name: 'before', url: server.url, server });
 }
-const cell = (x) => `${x.simPerWall.toPrecision(3)} (${x.usPerStep.toFixed(0)} us)`.padEnd(20);
-console.log('\nsim-seconds per wall-second (us per step), dt = 1 ms');
-console.log('humans   DOF  RK4 limits on       Euler limits on     RK4 limits off      Euler limits off    app (RK4, limits on, rendering)');
-for (const r of rows)
-  console.log(`${String(r.humans).padStart(6)} ${String(r.dof).padStart(5)}  ${cell(r.rk4_limits)}${cell(r.euler_limits)}${cell(r.rk4_nolimits)}${cell(r.euler_nolimits)}${r.appRtf.toPrecision(3)} at ${r.appFps.toFixed(0)} fps`);
+builds.push({ name: 'after', url: env.url });
+
+/// A fresh page of a build (one page at a time: every open page renders continuously and
+/// would compete for the CPU); its kind ('worker' or 'main': where physics runs) decides the calls.
+async function open(build) {
+  const page = await env.context.newPage();
+  await page.goto(build.url);
+  await page.waitForFunction(() => window.anthrodyn && window.anthrodyn.ready, null, { timeout: 60000 });
+  const kind = await page.evaluate(() => (window.anthrodyn.bridge ? 'worker' : 'main'));
+  return { page, kind };
+}
+
+/// A fresh scene of n standing humans with the app's settings and this integrator.
+async function scene(p, n, integrator) {
+  await p.page.evaluate(async ({ n, integrator, kind }) => {
+    const a = window.anthrodyn, app = a.app;
+    const hs = Array.from({ length: n }, () => ({}));
+    a.play(false);
+    if (kind === 'worker') {
+      const b = a.bridge;
+      await b.callWith({ reframe: true }, 'setHumans', hs);
+      await b.call('setTimeStep', 0.001);
+      await b.call('setIntegrator', integrator);
+      await b.call('setLimitsEnabled', true);
+      await a.settled();
+    } else {
+      const s = a.sim;
+      s.setHumans(hs);
+      s.setTimeStep(0.001);
+      s.setIntegrator(integrator);
+      s.setLimitsEnabled(true);
+      app.onModelChanged(true);
+      app.syncSettings();
+    }
+  }, { n, integrator, kind: p.kind });
+}
+
+async function physicsOnly(p, n, integrator) {
+  await scene(p, n, integrator);
+  return p.page.evaluate(async ({ kind, seconds }) => {
+    const a = window.anthrodyn;
+    if (kind === 'worker') {
+      await a.bridge.bench(0.3); // warm-up (V8 tiers wasm up to optimised code)
+      return a.bridge.bench(seconds);
+    }
+    const sim = a.sim;
+    for (const t0 = performance.now(); performance.now() - t0 < 300;) sim.step(5);
+    let steps = 0;
+    const t0 = performance.now();
+    while (performance.now() - t0 < seconds * 1000) { sim.step(5); steps += 5; }
+    const wall = (performance.now() - t0) / 1000;
+    sim.reset();
+    return { steps, wall, simPerWall: (steps * 0.001) / wall, usPerStep: (wall * 1e6) / steps };
+  }, { kind: p.kind, seconds: PHYS_S });
+}
+
+/// Play at `speed` (fresh scene); sim/wall and fps; optionally per-frame timings and heap
+/// samples; draw: false stubs out three.js's WebGLRenderer.render (everything else runs), so
+/// that the page's own work is seen at the display rate (with a software renderer at a few
+/// frames per second V8 never optimises the frame code, and its double arithmetic allocates).
+async function appRun(p, n, integrator, speed, { timings = false, heap = false, draw = true } = {}) {
+  await scene(p, n, integrator);
+  await p.page.evaluate(({ speed, kind, draw }) => {
+    const a = window.anthrodyn, app = a.app;
+    const r = app.viewer.renderer;
+    if (!r.__render) r.__render = r.render;
+    r.render = draw ? r.__render : () => {};
+    app.settings.speed = speed;
+    if (kind === 'worker') app.setSpeed(speed);
+    a.play(true);
+  }, { speed, kind: p.kind, draw });
+  await p.page.waitForTimeout(APP_SETTLE_MS);
+  let cdp = null;
+  if (heap) {
+    cdp = await p.page.context().newCDPSession(p.page);
+    await cdp.send('HeapProfiler.enable');
+    await cdp.send('HeapProfiler.startSampling', {
+      samplingInterval: 256, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
+    });
+  }
+  const r = await p.page.evaluate(async ({ ms, timings, kind }) => {
+    const a = window.anthrodyn, app = a.app;
+    const time = () => (kind === 'worker' ? a.time() : a.sim.time());
+    const rec = { work: [], render: [], interval: [] };
+    let restore = null;
+    if (timings) {
+      let renderMs = 0, stepMs = 0, last = 0;
+      const v = app.viewer, render = v.render;
+      v.render = function () { const t = performance.now(); render.call(this); renderMs += performance.now() - t; };
+      const sim = app.sim, step = sim && sim.step;
+      if (step) sim.step = function (k) { const t = performance.now(); step.call(this, k); stepMs += performance.now() - t; };
+      const tick = app.tick;
+      app.tick = function (...x) {
+        renderMs = stepMs = 0;
+        const t0 = performance.now();
+        if (last) rec.interval.push(t0 - last);
+        last = t0;
+        tick.apply(this, x);
+        rec.work.push(performance.now() - t0 - renderMs - stepMs);
+        rec.render.push(renderMs);
+      };
+      restore = () => { app.tick = tick; v.render = render; if (step) delete sim.step; };
+    }
+    const s0 = time(), f0 = a.frames(), w0 = performance.now();
+    await new Promise((res) => setTimeout(res, ms));
+    const wall = (performance.now() - w0) / 1000;
+    const out = { simPerWall: (time() - s0) / wall, fps: (a.frames() - f0) / wall, frames: a.frames() - f0 };
+    if (restore) restore();
+    if (timings) {
+      const stats = (x) => {
+        const s = [...x].sort((p, q) => p - q);
+        return { median: s[s.length >> 1], p95: s[Math.floor(0.95 * (s.length - 1))], max: s[s.length - 1], n: s.length };
+      };
+      out.work = stats(rec.work);
+      out.render = stats(rec.render);
+      out.interval = stats(rec.interval);
+    }
+    return out;
+  }, { ms: APP_MS, timings, kind: p.kind });
+  if (heap) {
+    const { profile } = await cdp.send('HeapProfiler.stopSampling');
+    await cdp.detach();
+    // bytes sampled under the frame callback (`tick`), split by the nearest of: three.js's
+    // draw (`render`), the charts' redraw (uPlot `setData`, every 150 ms), the rest
+    let total = 0;
+    const part = { tick: 0, render: 0, setData: 0 };
+    const walk = (node, label) => {
+      const f = node.callFrame.functionName;
+      const l = f === 'tick' && !label ? 'tick' : label && (f === 'render' || f === 'setData') ? f : label;
+      total += node.selfSize;
+      if (l) part[l] += node.selfSize;
+      for (const c of node.children) walk(c, l);
+    };
+    walk(profile.head, null);
+    const frames = Math.max(r.frames, 1);
+    r.heapBytesPerFrame = (part.tick + part.render + part.setData) / frames;
+    r.heapBytesPerFrameOwn = part.tick / frames;
+    r.heapBytesPerFrameDraw = part.render / frames;
+    r.heapBytesPerFrameCharts = part.setData / frames;
+    r.heapBytesPerSecond = total / (APP_MS / 1000);
+  }
+  await p.page.evaluate(() => window.anthrodyn.play(false));
+  return r;
+}
+
+/// Clicks on the right knee's slider while 100 humans run at full load; latency per click
+/// [ms] to the drawn frame; with the worker also to the status confirming the command (the
+/// worker has applied it) and to the first frame received that includes it.
+async function latency(p, n) {
+  await scene(p, n, 'rk4');
+  const page = p.page;
+  await page.selectOption('#joint-select', { label: 'h0/r_knee' });
+  const slider = page.locator('input.dof-slider[data-dof="h0/r_knee_flexion"]');
+  await slider.waitFor();
+  await page.evaluate(() => {
+    const a = window.anthrodyn;
+    window.__lat = [];
+    window.__applied = [];
+    window.__received = [];
+    let down = 0, want = Infinity, t0 = 0, gotStatus = false, gotFrame = false;
+    const b = a.bridge;
+    if (b) {
+      const receive = b.receive;
+      b.receive = function (msg) {
+        if (msg instanceof ArrayBuffer) {
+          if (!gotFrame && new Float64Array(msg, 0, 3)[2] >= want) { gotFrame = true; window.__received.push(performance.now() - t0); }
+        } else if (msg.type === 'status' && !gotStatus && msg.command >= want) {
+          gotStatus = true;
+          window.__applied.push(performance.now() - t0);
+        }
+        return receive.call(this, msg);
+      };
+    }
+    document.addEventListener('pointerdown', (e) => { down = e.timeStamp; }, true);
+    document.addEventListener('input', (e) => { // bubbling: after the slider's own handler
+      if (!e.target.classList || !e.target.classList.contains('dof-slider')) return;
+      t0 = down || e.timeStamp;
+      const id = a.bridge ? a.bridge.lastId : null; // the command carrying the change
+      want = id ?? Infinity;
+      gotStatus = gotFrame = false;
+      const check = () => {
+        if (id === null || a.app.frame.command >= id) window.__lat.push(performance.now() - t0);
+        else requestAnimationFrame(check);
+      };
+      requestAnimationFrame(check); // runs after the app's frame callback of that frame
+    });
+    a.play(true);
+  });
+  await page.waitForTimeout(APP_SETTLE_MS);
+  const box = await slider.boundingBox();
+  for (let i = 0; i < CLICKS; ++i) {
+    const x = box.x + box.width * (0.2 + (0.6 * i) / Math.max(CLICKS - 1, 1));
+    await page.mouse.click(x, box.y + box.height / 2);
+    await page.waitForFunction((k) => window.__lat.length > k, i, { timeout: 120000 });
+    await page.waitForTimeout(300);
+  }
+  const got = await page.evaluate(() => ({ drawn: window.__lat, applied: window.__applied, received: window.__received }));
+  await page.evaluate(() => window.anthrodyn.play(false));
+  const stats = (x) => {
+    const s = [...x].sort((a, b) => a - b);
+    return s.length ? { median: s[s.length >> 1], max: s[s.length - 1], all: x.map((v) => +v.toFixed(1)) } : null;
+  };
+  return { drawn: stats(got.drawn), applied: stats(got.applied), received: stats(got.received) };
+}
+
+const results = { load_start: LOAD(), builds: builds.map((b) => b.name), rows: [] };
+console.log(`load average at start: ${results.load_start}`);
+const put = (what, build, n, extra, value) => {
+  const row = { what, build, humans: n, ...extra, ...value, load: LOAD() };
+  results.rows.push(row);
+  console.log(JSON.stringify(row));
+};
+/// fn(page) on a fresh page of every build in turn.
+async function each(fn) {
+  for (const b of builds) {
+    const p = await open(b);
+    try {
+      await fn(b, p);
+    } finally {
+      await p.page.close();
+    }
+  }
+}
+for (const n of HUMANS)
+  await each(async (b, p) => {
+    for (const integrator of ['rk4', 'euler']) put('physics', b.name, n, { integrator }, await physicsOnly(p, n, integrator));
+  });
+for (const n of HUMANS)
+  for (const integrator of ['rk4', 'euler'])
+    await each(async (b, p) => {
+      for (const speed of [4, 1]) put('app', b.name, n, { integrator, speed }, await appRun(p, n, integrator, speed));
+    });
+const big = HUMANS[HUMANS.length - 1];
+for (const draw of [true, false])
+  await each(async (b, p) => put('frame', b.name, big, { integrator: 'rk4', speed: 1, draw }, await appRun(p, big, 'rk4', 1, { timings: true, heap: true, draw })));
+await each(async (b, p) => put('latency', b.name, big, {}, await latency(p, big)));
+results.load_end = LOAD();
+console.log(`load average at end: ${results.load_end}`);
+
+// ---- tables ------------------------------------------------------------------------------------
+const get = (what, build, f) => results.rows.find((r) => r.what === what && r.build === build && f(r));
+const cell = (x) => (x ? `${x.simPerWall.toPrecision(3)} (${x.usPerStep.toFixed(0)} µs)` : '–');
+console.log('\nphysics only: sim-seconds per wall-second (µs per step), dt = 1 ms, limits on');
+console.log(`| humans | ${builds.map((b) => `${b.name} RK4 | ${b.name} Euler`).join(' | ')} |`);
+for (const n of HUMANS)
+  console.log(`| ${n} | ${builds.map((b) => `${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'rk4'))} | ${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'euler'))}`).join(' | ')} |`);
+console.log('\nthe app while rendering: sim-seconds per wall-second at speed 4 / speed 1 (display fps)');
+console.log(`| humans | integrator | ${builds.map((b) => b.name).join(' | ')} |`);
+for (const n of HUMANS)
+  for (const integrator of ['rk4', 'euler']) {
+    const c = (b) => {
+      const f = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 4);
+      const s = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 1);
+      return `${f.simPerWall.toPrecision(3)} (${f.fps.toFixed(1)} fps) / ${s.simPerWall.toPrecision(3)} (${s.fps.toFixed(1)} fps)`;
+    };
+    console.log(`| ${n} | ${integrator} | ${builds.map((b) => c(b.name)).join(' | ')} |`);
+  }
+console.log(`\nper animation frame at ${big} humans, RK4, speed 1: page work [ms] median / p95 / max | WebGL submission (viewer.render) median | frame interval median | ` +
+  'JS allocation per frame: all under the frame callback (own code / three.js draw / chart redraw) | page allocation rate');
+for (const draw of [true, false])
+  for (const b of builds) {
+    const r = get('frame', b.name, (x) => x.draw === draw);
+    const f = (x, d = 2) => (x === undefined ? '–' : x.toFixed(d));
+    console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
+      `${f(r.heapBytesPerFrame, 0)} B (${f(r.heapBytesPerFrameOwn, 0)} / ${f(r.heapBytesPerFrameDraw, 0)} / ${f(r.heapBytesPerFrameCharts, 0)}) | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
+  }
+console.log(`\ninput (slider click) at ${big} humans, RK4, full load [ms], median / max: to the drawn frame | to the worker's confirmation | to the first frame received with it`);
+for (const b of builds) {
+  const r = get('latency', b.name, () => true);
+  const f = (x) => (x ? `${x.median.toFixed(0)} / ${x.max.toFixed(0)}` : '–');
+  console.log(`| ${b.name} | ${f(r.drawn)} | ${f(r.applied)} | ${f(r.received)} |`);
+}
+if (JSON_OUT) fs.writeFileSync(JSON_OUT, JSON.stringify(results, null, 1));
+for (const b of builds) if (b.server) await b.server.close();
 await env.close();
