@@ -120,6 +120,36 @@ TEST(Simulator, BodyPosesAreUnitQuaternions) {
   }
 }
 
+TEST(Simulator, SummaryEqualsTheSingleGettersWithoutAllocating) {
+  auto sim = humanoidSim(6);
+  const Model& m = sim->model();
+  sim->setControl(m.idx_v[3], ControlMode::Torque, 4.0);
+  sim->setExternalForce(2, Vec3(0.1, 0, 0), Vec3(0, 5, 0));
+  sim->step(7);
+  std::vector<double> poses(7 * m.nbodies()), expected(7 * m.nbodies());
+  StateSummary s;
+  sim->summary(s);  // warm-up; without poses
+  g_allocations = 0;
+  g_counting = true;
+  sim->summary(s, poses.data());
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  // the same functions on the same kinematics pass: the same numbers, exactly
+  EXPECT_EQ(s.kinetic, sim->kineticEnergy());
+  EXPECT_EQ(s.potential, sim->potentialEnergy());
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(s.momentum[k], sim->momentumWorld()[k]) << k;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(s.angular_momentum_com[k], sim->angularMomentumCom()[k]) << k;
+    EXPECT_EQ(s.com[k], sim->centerOfMass()[k]) << k;
+  }
+  // the poses to rounding: bodyPoses runs positions-only kinematics, summary the pass with
+  // velocities, whose per-axis rotations are shared (Joint::calc, core/multibody/joint.hpp)
+  sim->bodyPoses(expected.data());
+  for (size_t k = 0; k < poses.size(); ++k) EXPECT_NEAR(poses[k], expected[k], 1e-14) << k;
+  EXPECT_GT(s.kinetic, 0.0);
+  EXPECT_GT(s.angular_momentum_com.norm(), 0.0);
+}
+
 TEST(Simulator, ResetRestoresTheSetState) {
   auto sim = humanoidSim(6);
   const VecX q0 = sim->q(), v0 = sim->v();

@@ -258,21 +258,19 @@ class WasmSimulation {
       const Simulator& s = sim();
       const Model& m = model();
       double* F = frame_.data();
+      StateSummary sum;
+      s.summary(sum, F + layout_.poses);  // one kinematics pass for all of these and the poses
       F[layout_.time] = s.time();
-      F[layout_.kinetic] = s.kineticEnergy();
-      F[layout_.potential] = s.potentialEnergy();
-      F[layout_.energy] = F[layout_.kinetic] + F[layout_.potential];
-      const Force h = s.momentumWorld();
-      for (int i = 0; i < 6; ++i) F[layout_.momentum + i] = h[i];
-      const Vec3 L = s.angularMomentumCom();
-      const Vec3 c = s.centerOfMass();
+      F[layout_.kinetic] = sum.kinetic;
+      F[layout_.potential] = sum.potential;
+      F[layout_.energy] = sum.kinetic + sum.potential;
+      for (int i = 0; i < 6; ++i) F[layout_.momentum + i] = sum.momentum[i];
       for (int i = 0; i < 3; ++i) {
-        F[layout_.angularMomentumCom + i] = L[i];
-        F[layout_.com + i] = c[i];
+        F[layout_.angularMomentumCom + i] = sum.angular_momentum_com[i];
+        F[layout_.com + i] = sum.com[i];
       }
       F[layout_.activeDofs] = s.activeDofs();
       F[layout_.prescribedDofs] = s.prescribedDofs();
-      s.bodyPoses(F + layout_.poses);
       std::copy(s.q().data(), s.q().data() + m.nq, F + layout_.q);
       std::copy(s.v().data(), s.v().data() + m.nv, F + layout_.v);
       const VecX& a = s.acceleration();

@@ -778,6 +778,19 @@ void Simulator::bodyPoses(double* out) const {
   worldPoses(s.full, s.fdata, out);
 }
 
+void Simulator::summary(StateSummary& out, double* poses) const {
+  const Impl& s = *impl_;
+  forwardKinematics(s.full, s.fdata, s.q, s.v);
+  energyFromKinematics(s.full, s.fdata);
+  momentumFromKinematics(s.full, s.fdata);  // (fills the centre of mass too)
+  out.kinetic = s.fdata.kinetic;
+  out.potential = s.fdata.potential;
+  out.momentum = s.fdata.h0;
+  out.angular_momentum_com = s.fdata.L_com;
+  out.com = s.fdata.com;
+  if (poses) worldPoses(s.full, s.fdata, poses);
+}
+
 int Simulator::activeDofs() const { return impl_->full.nv - impl_->nlocked; }
 int Simulator::prescribedDofs() const { return impl_->m_last; }
 int Simulator::dynamicsSolves() const { return impl_->solves_step; }

@@ -34,6 +34,14 @@ enum class ControlMode { Free, Torque, Locked, Acceleration, Velocity, Angle };
 const char* controlModeName(ControlMode m);             ///< "free", "torque", "locked", "acceleration", "velocity", "angle"
 ControlMode controlModeFromName(const std::string& n);  ///< throws std::invalid_argument
 
+/// What a viewer shows of the current state besides the poses (Simulator::summary).
+struct StateSummary {
+  double kinetic = 0.0, potential = 0.0;   ///< [J] (potential zero at the world origin)
+  Force momentum = Force::Zero();          ///< [angular about the world origin; linear], world
+  Vec3 angular_momentum_com = Vec3::Zero();  ///< about the centre of mass, world
+  Vec3 com = Vec3::Zero();                 ///< centre of mass, world
+};
+
 class Simulator {
  public:
   /// Takes the full model; initial state = neutral configuration, zero velocity.
@@ -110,6 +118,9 @@ class Simulator {
   Vec3 centerOfMass() const;
   /// World pose of every body: 7 doubles per body [px, py, pz, qx, qy, qz, qw].
   void bodyPoses(double* out) const;
+  /// kineticEnergy() ... centerOfMass() and, if poses is not null, bodyPoses(poses): the same
+  /// numbers from ONE kinematics pass (each getter above runs its own). Allocates nothing.
+  void summary(StateSummary& out, double* poses = nullptr) const;
   /// Number of DOFs currently in the reduced (unlocked) state.
   int activeDofs() const;
   /// Number of DOFs whose acceleration was prescribed (controls and active limits) in the
