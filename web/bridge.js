@@ -9,6 +9,9 @@
 // nothing is allocated per frame beyond the typed-array view a transferred buffer needs.
 import { HEADER, MODES } from './protocol.js';
 
+/// What the mirror takes from every status message (protocol.js).
+const STATUS_FIELDS = ['command', 'playing', 'speed', 'time', 'activeDofs', 'settings', 'scenario'];
+
 /// Start the physics worker (a module worker next to this file).
 export function startPhysics() {
   const worker = new Worker(new URL('./physics.worker.js', import.meta.url), { type: 'module' });
@@ -197,13 +200,7 @@ export class PhysicsClient {
         break;
       }
       case 'status':
-        s.command = msg.command;
-        s.playing = msg.playing;
-        s.speed = msg.speed;
-        s.time = msg.time;
-        s.activeDofs = msg.activeDofs;
-        s.settings = msg.settings;
-        s.scenario = msg.scenario;
+        for (const k of STATUS_FIELDS) s[k] = msg[k];
         if (msg.controls) {
           s.modes = msg.controls.modes;
           s.targets = msg.controls.targets;

@@ -18,6 +18,7 @@ import { poseAt } from './pose.js';
 import { HEADER, MODES } from './protocol.js';
 
 const LOCKED = MODES.indexOf('locked');
+/// The worker's settings (status.settings) and the Simulation setter of each.
 const SETTERS = {
   dt: 'setTimeStep',
   integrator: 'setIntegrator',
@@ -196,13 +197,7 @@ class App {
 
   /// Show the settings in force (after a change was refused, or a preset set its own).
   syncSettings() {
-    const st = this.settings, w = this.state.settings;
-    st.dt = w.dt;
-    st.integrator = w.integrator;
-    st.algorithm = w.algorithm;
-    st.limits = w.limits;
-    st.tracking = w.tracking;
-    st.solver = w.solver;
+    for (const k of Object.keys(SETTERS)) this.settings[k] = this.state.settings[k];
   }
 
   onStatus(msg) {

@@ -91,6 +91,7 @@ export class PhysicsHost {
 
   // ---- messages from the page --------------------------------------------------------------
   handle(msg) {
+    if (this.disposed) return;
     if (msg instanceof ArrayBuffer) return this.recycle(msg);
     if (msg.id !== undefined) this.command = msg.id;
     let value;
