@@ -33,19 +33,16 @@
 // ns = median CPU time per step (process.cpuUsage), wall_ns = median wall time.
 // Output: one JSON line per engine, integrator and K, then one ratio line (ours / MuJoCo).
 import fs from 'node:fs';
+import { parseArgs } from 'node:util';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import loadMujoco from '@mujoco/mujoco';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
-const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-  const i = args.indexOf(name);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : dflt;
-};
-const QUICK = args.includes('--quick');
-const HUMANS = opt('--humans', QUICK ? '1,10' : '1,10,100').split(',').map(Number);
-const WASM_DIR = path.resolve(opt('--wasm-dir', process.env.ANTHRODYN_WASM_DIR || path.join(ROOT, 'build-wasm', 'wasm')));
+const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, 'wasm-dir': { type: 'string' } } });
+const QUICK = !!opts.quick;
+const HUMANS = (opts.humans ?? (QUICK ? '1,10' : '1,10,100')).split(',').map(Number);
+const WASM_DIR = path.resolve(opts['wasm-dir'] ?? process.env.ANTHRODYN_WASM_DIR ?? path.join(ROOT, 'build-wasm', 'wasm'));
 const BATCH_S = QUICK ? 0.002 : 0.02;
 const WARMUP_S = QUICK ? 0.02 : 0.2;
 const BATCHES = QUICK ? 3 : 15;

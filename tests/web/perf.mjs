@@ -3,12 +3,17 @@
 // an older build of the page (e.g. main's dist/, physics on the page's main thread) in the
 // same run, interleaved measurement by measurement so that both see the same machine load.
 //
-//   node tests/web/perf.mjs [--before DIR] [--humans 1,10,100] [--quick] [--json FILE]
+//   node tests/web/perf.mjs [--before DIR] [--high] [--humans 1,10,100] [--quick] [--json FILE]
+//                           [--only physics,app,frame,latency]
+//
+// --high: also this build with ?quality=high (the GPU look: MSAA, physically based shading,
+// finer ellipsoids) for the app, frame and latency measurements; on a software renderer
+// the page picks its cheaper look by itself (web/viewer.js).
 //
 // Per build, for 1, 10, 100 standing humans (a fresh scene each time; dt = 1 ms, ABA, joint
 // limits on: the app's defaults), RK4 and Euler:
 //  * physics only: sim-seconds per wall-second of sim.step in a loop (after: in the worker,
-//    the `bench` message; before: on the page) after a 0.3 s warm-up;
+//    the `bench` message; before: on the page) after a warm-up (WARMUP_S);
 //  * the app playing at speed 4 (the slider's maximum: as fast as it can while rendering)
 //    and at speed 1: sim-seconds per wall-second and display frames per second.
 // At 100 humans, RK4, speed 1:
@@ -20,21 +25,22 @@
 //  * input to visible response: real mouse clicks on a joint slider (CDP input events);
 //    from the pointerdown's timestamp to the end of the first frame callback that drew a
 //    state including the change (after: a frame whose header names the command; before:
-//    the next frame, which stepped with it).
+//    the next frame, which stepped with it); again with the WebGL draw stubbed out.
 import fs from 'node:fs';
+import { parseArgs } from 'node:util';
 import { start } from './browser/helpers.mjs';
 import { serve } from './static-server.mjs';
 
-const args = process.argv.slice(2);
-const opt = (name, dflt) => {
-  const i = args.indexOf(name);
-  return i >= 0 && i + 1 < args.length ? args[i + 1] : dflt;
-};
-const QUICK = args.includes('--quick');
-const HUMANS = opt('--humans', QUICK ? '1,10' : '1,10,100').split(',').map(Number);
-const BEFORE = opt('--before', null);
-const JSON_OUT = opt('--json', null);
+const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' } } });
+const ONLY = new Set((opts.only ?? 'physics,app,frame,latency').split(','));
+const QUICK = !!opts.quick;
+const HUMANS = (opts.humans ?? (QUICK ? '1,10' : '1,10,100')).split(',').map(Number);
+const BEFORE = opts.before ?? null;
+const JSON_OUT = opts.json ?? null;
 const PHYS_S = QUICK ? 0.5 : 1.5;
+// V8 compiles hot wasm functions to optimised code on background threads: on a loaded
+// machine that can take seconds, so the warm-up is long.
+const WARMUP_S = QUICK ? 0.3 : 1.5;
 const APP_SETTLE_MS = 1000, APP_MS = QUICK ? 2000 : 4000;
 const CLICKS = QUICK ? 4 : 10;
 const LOAD = () => fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
@@ -46,6 +52,7 @@ if (BEFORE) {
   builds.push({ name: 'before', url: server.url, server });
 }
 builds.push({ name: 'after', url: env.url });
+if (opts.high) builds.push({ name: 'after (quality=high)', url: `${env.url}?quality=high`, appOnly: true });
 
 /// A fresh page of a build (one page at a time: every open page renders continuously and
 /// would compete for the CPU); its kind ('worker' or 'main': where physics runs) decides the calls.
@@ -84,21 +91,21 @@ async function scene(p, n, integrator) {
 
 async function physicsOnly(p, n, integrator) {
   await scene(p, n, integrator);
-  return p.page.evaluate(async ({ kind, seconds }) => {
+  return p.page.evaluate(async ({ kind, seconds, WARMUP_S }) => {
     const a = window.anthrodyn;
     if (kind === 'worker') {
-      await a.bridge.bench(0.3); // warm-up (V8 tiers wasm up to optimised code)
+      await a.bridge.bench(WARMUP_S); // warm-up (V8 tiers wasm up to optimised code)
       return a.bridge.bench(seconds);
     }
     const sim = a.sim;
-    for (const t0 = performance.now(); performance.now() - t0 < 300;) sim.step(5);
+    for (const t0 = performance.now(); performance.now() - t0 < WARMUP_S * 1000;) sim.step(5);
     let steps = 0;
     const t0 = performance.now();
     while (performance.now() - t0 < seconds * 1000) { sim.step(5); steps += 5; }
     const wall = (performance.now() - t0) / 1000;
     sim.reset();
     return { steps, wall, simPerWall: (steps * 0.001) / wall, usPerStep: (wall * 1e6) / steps };
-  }, { kind: p.kind, seconds: PHYS_S });
+  }, { kind: p.kind, seconds: PHYS_S, WARMUP_S });
 }
 
 /// Play at `speed` (fresh scene); sim/wall and fps; optionally per-frame timings and heap
@@ -193,9 +200,16 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
 /// Clicks on the right knee's slider while 100 humans run at full load; latency per click
 /// [ms] to the drawn frame; with the worker also to the status confirming the command (the
 /// worker has applied it) and to the first frame received that includes it.
-async function latency(p, n) {
+/// draw: false stubs out the WebGL draw as in appRun (the page's thread then no longer waits
+/// for software rasterisation: what is left is the worker's and the page's own delay).
+async function latency(p, n, { draw = true } = {}) {
   await scene(p, n, 'rk4');
   const page = p.page;
+  await page.evaluate((draw) => {
+    const r = window.anthrodyn.app.viewer.renderer;
+    if (!r.__render) r.__render = r.render;
+    r.render = draw ? r.__render : () => {};
+  }, draw);
   await page.selectOption('#joint-select', { label: 'h0/r_knee' });
   const slider = page.locator('input.dof-slider[data-dof="h0/r_knee_flexion"]');
   await slider.waitFor();
@@ -257,9 +271,9 @@ const put = (what, build, n, extra, value) => {
   results.rows.push(row);
   console.log(JSON.stringify(row));
 };
-/// fn(page) on a fresh page of every build in turn.
-async function each(fn) {
-  for (const b of builds) {
+/// fn(page) on a fresh page of every build (that `which` selects) in turn.
+async function each(fn, which = () => true) {
+  for (const b of builds.filter(which)) {
     const p = await open(b);
     try {
       await fn(b, p);
@@ -268,54 +282,64 @@ async function each(fn) {
     }
   }
 }
-for (const n of HUMANS)
+if (ONLY.has('physics')) for (const n of HUMANS)
   await each(async (b, p) => {
     for (const integrator of ['rk4', 'euler']) put('physics', b.name, n, { integrator }, await physicsOnly(p, n, integrator));
-  });
-for (const n of HUMANS)
+  }, (b) => !b.appOnly);
+if (ONLY.has('app')) for (const n of HUMANS)
   for (const integrator of ['rk4', 'euler'])
     await each(async (b, p) => {
       for (const speed of [4, 1]) put('app', b.name, n, { integrator, speed }, await appRun(p, n, integrator, speed));
     });
 const big = HUMANS[HUMANS.length - 1];
-for (const draw of [true, false])
+if (ONLY.has('frame')) for (const draw of [true, false])
   await each(async (b, p) => put('frame', b.name, big, { integrator: 'rk4', speed: 1, draw }, await appRun(p, big, 'rk4', 1, { timings: true, heap: true, draw })));
-await each(async (b, p) => put('latency', b.name, big, {}, await latency(p, big)));
+if (ONLY.has('latency')) for (const draw of [true, false]) await each(async (b, p) => put('latency', b.name, big, { draw }, await latency(p, big, { draw })));
 results.load_end = LOAD();
 console.log(`load average at end: ${results.load_end}`);
 
 // ---- tables ------------------------------------------------------------------------------------
 const get = (what, build, f) => results.rows.find((r) => r.what === what && r.build === build && f(r));
 const cell = (x) => (x ? `${x.simPerWall.toPrecision(3)} (${x.usPerStep.toFixed(0)} µs)` : '–');
-console.log('\nphysics only: sim-seconds per wall-second (µs per step), dt = 1 ms, limits on');
-console.log(`| humans | ${builds.map((b) => `${b.name} RK4 | ${b.name} Euler`).join(' | ')} |`);
-for (const n of HUMANS)
-  console.log(`| ${n} | ${builds.map((b) => `${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'rk4'))} | ${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'euler'))}`).join(' | ')} |`);
-console.log('\nthe app while rendering: sim-seconds per wall-second at speed 4 / speed 1 (display fps)');
-console.log(`| humans | integrator | ${builds.map((b) => b.name).join(' | ')} |`);
-for (const n of HUMANS)
-  for (const integrator of ['rk4', 'euler']) {
-    const c = (b) => {
-      const f = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 4);
-      const s = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 1);
-      return `${f.simPerWall.toPrecision(3)} (${f.fps.toFixed(1)} fps) / ${s.simPerWall.toPrecision(3)} (${s.fps.toFixed(1)} fps)`;
-    };
-    console.log(`| ${n} | ${integrator} | ${builds.map((b) => c(b.name)).join(' | ')} |`);
-  }
-console.log(`\nper animation frame at ${big} humans, RK4, speed 1: page work [ms] median / p95 / max | WebGL submission (viewer.render) median | frame interval median | ` +
-  'JS allocation per frame: all under the frame callback (own code / three.js draw / chart redraw) | page allocation rate');
-for (const draw of [true, false])
-  for (const b of builds) {
-    const r = get('frame', b.name, (x) => x.draw === draw);
-    const f = (x, d = 2) => (x === undefined ? '–' : x.toFixed(d));
-    console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
-      `${f(r.heapBytesPerFrame, 0)} B (${f(r.heapBytesPerFrameOwn, 0)} / ${f(r.heapBytesPerFrameDraw, 0)} / ${f(r.heapBytesPerFrameCharts, 0)}) | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
-  }
-console.log(`\ninput (slider click) at ${big} humans, RK4, full load [ms], median / max: to the drawn frame | to the worker's confirmation | to the first frame received with it`);
-for (const b of builds) {
-  const r = get('latency', b.name, () => true);
-  const f = (x) => (x ? `${x.median.toFixed(0)} / ${x.max.toFixed(0)}` : '–');
-  console.log(`| ${b.name} | ${f(r.drawn)} | ${f(r.applied)} | ${f(r.received)} |`);
+const phys = builds.filter((b) => !b.appOnly);
+if (ONLY.has('physics')) {
+  console.log('\nphysics only: sim-seconds per wall-second (µs per step), dt = 1 ms, limits on');
+  console.log(`| humans | ${phys.map((b) => `${b.name} RK4 | ${b.name} Euler`).join(' | ')} |`);
+  for (const n of HUMANS)
+    console.log(`| ${n} | ${phys.map((b) => `${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'rk4'))} | ${cell(get('physics', b.name, (r) => r.humans === n && r.integrator === 'euler'))}`).join(' | ')} |`);
+}
+if (ONLY.has('app')) {
+  console.log('\nthe app while rendering: sim-seconds per wall-second at speed 4 / speed 1 (display fps)');
+  console.log(`| humans | integrator | ${builds.map((b) => b.name).join(' | ')} |`);
+  for (const n of HUMANS)
+    for (const integrator of ['rk4', 'euler']) {
+      const c = (b) => {
+        const f = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 4);
+        const s = get('app', b, (r) => r.humans === n && r.integrator === integrator && r.speed === 1);
+        return `${f.simPerWall.toPrecision(3)} (${f.fps.toFixed(1)} fps) / ${s.simPerWall.toPrecision(3)} (${s.fps.toFixed(1)} fps)`;
+      };
+      console.log(`| ${n} | ${integrator} | ${builds.map((b) => c(b.name)).join(' | ')} |`);
+    }
+}
+if (ONLY.has('frame')) {
+  console.log(`\nper animation frame at ${big} humans, RK4, speed 1: page work [ms] median / p95 / max | WebGL submission (viewer.render) median | frame interval median | ` +
+    'JS allocation per frame: all under the frame callback (own code / three.js draw / chart redraw) | page allocation rate');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('frame', b.name, (x) => x.draw === draw);
+      const f = (x, d = 2) => (x === undefined ? '–' : x.toFixed(d));
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
+        `${f(r.heapBytesPerFrame, 0)} B (${f(r.heapBytesPerFrameOwn, 0)} / ${f(r.heapBytesPerFrameDraw, 0)} / ${f(r.heapBytesPerFrameCharts, 0)}) | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
+    }
+}
+if (ONLY.has('latency')) {
+  console.log(`\ninput (slider click) at ${big} humans, RK4, full load [ms], median / max: to the drawn frame | to the worker's confirmation | to the first frame received with it`);
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('latency', b.name, (x) => x.draw === draw);
+      const f = (x) => (x ? `${x.median.toFixed(0)} / ${x.max.toFixed(0)}` : '–');
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.drawn)} | ${f(r.applied)} | ${f(r.received)} |`);
+    }
 }
 if (JSON_OUT) fs.writeFileSync(JSON_OUT, JSON.stringify(results, null, 1));
 for (const b of builds) if (b.server) await b.server.close();
