@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/algorithms/forward_dynamics.hpp"
+#include "core/io/model_io.hpp"
 #include "core/sim/scenarios.hpp"
 #include "core/sim/scene.hpp"
 #include "wasm/convert.hpp"
@@ -144,6 +145,8 @@ class WasmSimulation {
     return toArray(m);
   }
   val visuals() const { return wasm::visuals(model()); }
+  /// The scene model as the core's JSON model file (core/io/model_io.hpp, docs/model-format.md).
+  std::string modelJson() const { return guarded([&] { return writeModelJson(model()); }); }
   int dofIndex(const std::string& name) const { return guarded([&] { return sim().dofIndex(name); }); }
 
   // ---- state ---------------------------------------------------------------------------
@@ -207,6 +210,14 @@ class WasmSimulation {
     for (int d = 0; d < model().nv; ++d) a.set(d, std::string(controlModeName(sim().controlMode(d))));
     return a;
   }
+  /// Every DOF's controlTarget in one Float64Array (a copy).
+  val controlTargets() const {
+    return guarded([&] {
+      VecX t(model().nv);
+      for (int d = 0; d < model().nv; ++d) t[d] = sim().controlTarget(d);
+      return toFloat64Array(t.data(), model().nv);
+    });
+  }
   int activeDofs() const { return sim().activeDofs(); }
   int prescribedDofs() const { return sim().prescribedDofs(); }
   int activeBodies() const { return sim().activeBodies(); }
@@ -247,21 +258,19 @@ class WasmSimulation {
       const Simulator& s = sim();
       const Model& m = model();
       double* F = frame_.data();
+      StateSummary sum;
+      s.summary(sum, F + layout_.poses);  // one kinematics pass for all of these and the poses
       F[layout_.time] = s.time();
-      F[layout_.kinetic] = s.kineticEnergy();
-      F[layout_.potential] = s.potentialEnergy();
-      F[layout_.energy] = F[layout_.kinetic] + F[layout_.potential];
-      const Force h = s.momentumWorld();
-      for (int i = 0; i < 6; ++i) F[layout_.momentum + i] = h[i];
-      const Vec3 L = s.angularMomentumCom();
-      const Vec3 c = s.centerOfMass();
+      F[layout_.kinetic] = sum.kinetic;
+      F[layout_.potential] = sum.potential;
+      F[layout_.energy] = sum.kinetic + sum.potential;
+      for (int i = 0; i < 6; ++i) F[layout_.momentum + i] = sum.momentum[i];
       for (int i = 0; i < 3; ++i) {
-        F[layout_.angularMomentumCom + i] = L[i];
-        F[layout_.com + i] = c[i];
+        F[layout_.angularMomentumCom + i] = sum.angular_momentum_com[i];
+        F[layout_.com + i] = sum.com[i];
       }
       F[layout_.activeDofs] = s.activeDofs();
       F[layout_.prescribedDofs] = s.prescribedDofs();
-      s.bodyPoses(F + layout_.poses);
       std::copy(s.q().data(), s.q().data() + m.nq, F + layout_.q);
       std::copy(s.v().data(), s.v().data() + m.nv, F + layout_.v);
       const VecX& a = s.acceleration();
@@ -394,6 +403,7 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("bodyNq", &WasmSimulation::bodyNq)
       .function("bodyMasses", &WasmSimulation::bodyMasses)
       .function("visuals", &WasmSimulation::visuals)
+      .function("modelJson", &WasmSimulation::modelJson)
       .function("dofIndex", &WasmSimulation::dofIndex)
       .function("time", &WasmSimulation::time)
       .function("q", &WasmSimulation::q)
@@ -417,6 +427,7 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("controlMode", &WasmSimulation::controlMode)
       .function("controlTarget", &WasmSimulation::controlTarget)
       .function("controlModes", &WasmSimulation::controlModes)
+      .function("controlTargets", &WasmSimulation::controlTargets)
       .function("lock", &WasmSimulation::lock)
       .function("unlock", &WasmSimulation::unlock)
       .function("isLocked", &WasmSimulation::isLocked)

@@ -1,28 +1,52 @@
 // The three.js viewer: one instanced ellipsoid per body (Model::visuals), a joint marker at
 // every body origin (the proximal joint centre), ground grid, axes and an orbit camera.
 //
+// Draws only when something changed (new poses, colours, the camera, the size): an
+// unchanged scene costs nothing. On a software WebGL renderer (SwiftShader, llvmpipe: no
+// GPU, e.g. headless Chromium with --disable-gpu) every pixel and vertex is shaded on the
+// CPU and, with software compositing, the page's thread waits for each drawn frame; there
+// the viewer draws cheaper (no multisampling, Lambert instead of physically based shading,
+// coarser ellipsoids). `?quality=high` / `?quality=low` in the URL forces either.
+//
 // The core is z-up, three.js is y-up. The conversion lives in ONE place: `this.core`, a
 // group rotated -90 deg about x, holds everything given in core coordinates. Poses go into
 // it unchanged; picking converts hit points back with core.worldToLocal.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { POSE_STRIDE, poseAt } from './pose.js';
+import { poseAt } from './pose.js';
 
 const BASE_COLOR = new THREE.Color();
 const SELECTED = new THREE.Color(0xffd43b);
 const LOCKED = new THREE.Color(0xe8590c);
 const MARKER = new THREE.Color(0x868e96);
 
-// scratch of update() and follow(): nothing is allocated per frame
-const _m = new THREE.Matrix4(), _local = new THREE.Matrix4();
-const _p = new THREE.Vector3(), _q = new THREE.Quaternion(), _s = new THREE.Vector3();
-const _w = new THREE.Vector3();
-const ONE = new THREE.Vector3(1, 1, 1), IDENTITY = new THREE.Quaternion();
+// scratch of update(), follow() and showArrow(): nothing is allocated per frame
+const _p = new THREE.Vector3(), _q = new THREE.Quaternion();
+const _w = new THREE.Vector3(), _dir = new THREE.Vector3();
+const DAMPING_SETTLE_MS = 3000; // the orbit controls' damping (factor 0.05 per frame) is done by then
+
+/// The WebGL renderer's name, and whether it is a software rasteriser.
+export function probeRenderer() {
+  try {
+    const c = document.createElement('canvas');
+    const gl = c.getContext('webgl2') || c.getContext('webgl');
+    if (!gl) return { name: 'none', software: false };
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    return { name, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
+  } catch (e) {
+    return { name: 'unknown', software: false };
+  }
+}
 
 export class Viewer {
   constructor(container) {
     this.container = container;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.gpu = probeRenderer();
+    const q = new URLSearchParams(location.search).get('quality');
+    this.low = q === 'low' || (q !== 'high' && this.gpu.software);
+    this.renderer = new THREE.WebGLRenderer({ antialias: !this.low, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     this.renderer.setSize(container.clientWidth, container.clientHeight);
     container.appendChild(this.renderer.domElement);
@@ -34,6 +58,13 @@ export class Viewer {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 1, 0);
     this.controls.enableDamping = true;
+    this.dirty = true; // draw at the next render()
+    this.controls.addEventListener('change', () => { this.dirty = true; });
+    // The controls need update() only while the user moves the camera and while its
+    // damping settles afterwards (an idle update() costs allocations in three.js).
+    this.controlsUntil = 0;
+    this.controls.addEventListener('start', () => { this.controlsUntil = Infinity; });
+    this.controls.addEventListener('end', () => { this.controlsUntil = performance.now() + DAMPING_SETTLE_MS; });
 
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x334455, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.8);
@@ -44,6 +75,7 @@ export class Viewer {
     this.core = new THREE.Group();
     this.core.rotation.x = -Math.PI / 2;
     this.scene.add(this.core);
+    this.core.updateMatrixWorld(); // (constant: coreToWorld reads it without updating)
 
     this.grid = new THREE.GridHelper(20, 40, 0x556070, 0x303840); // the core's z = 0 plane
     this.scene.add(this.grid);
@@ -67,6 +99,7 @@ export class Viewer {
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.renderer.setSize(w, h);
+    this.dirty = true;
   }
 
   /// (Re)create the meshes for a model description from the bridge.
@@ -81,16 +114,24 @@ export class Viewer {
     this.model = model;
     this.visualBodies = []; // instance -> body
     model.visuals.forEach((v, b) => { if (v.present) this.visualBodies.push(b); });
-    // coarser ellipsoids for crowds: 100 humans are 1600 instances
-    const geo = model.humans > 20 ? new THREE.SphereGeometry(1, 14, 10) : new THREE.SphereGeometry(1, 24, 16);
-    const mat = new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.05 });
+    // per instance: the ellipsoid's centre (3) and semi-axes (3) in its body frame
+    this.visualShape = new Float64Array(6 * this.visualBodies.length);
+    this.visualBodies.forEach((b, i) => {
+      const v = model.visuals[b];
+      this.visualShape.set(v.center, 6 * i);
+      this.visualShape.set(v.semiAxes, 6 * i + 3);
+    });
+    // coarser ellipsoids for crowds (100 humans are 1600 instances) and for software GL
+    const [ws, hs] = model.humans > 20 ? (this.low ? [8, 6] : [14, 10]) : this.low ? [16, 12] : [24, 16];
+    const geo = new THREE.SphereGeometry(1, ws, hs);
+    const mat = this.low ? new THREE.MeshLambertMaterial() : new THREE.MeshStandardMaterial({ roughness: 0.6, metalness: 0.05 });
     this.bodies = new THREE.InstancedMesh(geo, mat, Math.max(1, this.visualBodies.length));
     this.bodies.count = this.visualBodies.length;
     this.bodies.frustumCulled = false;
     this.core.add(this.bodies);
 
-    const mgeo = new THREE.SphereGeometry(0.018, 12, 8);
-    const mmat = new THREE.MeshStandardMaterial({ roughness: 0.4 });
+    const mgeo = this.low ? new THREE.SphereGeometry(0.018, 8, 6) : new THREE.SphereGeometry(0.018, 12, 8);
+    const mmat = this.low ? new THREE.MeshLambertMaterial() : new THREE.MeshStandardMaterial({ roughness: 0.4 });
     this.markers = new THREE.InstancedMesh(mgeo, mmat, Math.max(1, model.nbodies));
     this.markers.count = model.nbodies;
     this.markers.frustumCulled = false;
@@ -127,35 +168,55 @@ export class Viewer {
     }
     if (this.bodies.instanceColor) this.bodies.instanceColor.needsUpdate = true;
     if (this.markers.instanceColor) this.markers.instanceColor.needsUpdate = true;
+    this.dirty = true;
   }
 
-  /// Place every body from the frame's poses (7 per body, core world frame).
-  update(poses) {
-    const m = _m, local = _local, p = _p, q = _q, s = _s;
-    this.visualBodies.forEach((b, i) => {
-      poseAt(poses, 0, b, p, q);
-      m.compose(p, q, ONE);
-      const v = this.model.visuals[b];
-      local.compose(p.set(v.center[0], v.center[1], v.center[2]), IDENTITY, s.set(v.semiAxes[0], v.semiAxes[1], v.semiAxes[2]));
-      m.multiply(local);
-      this.bodies.setMatrixAt(i, m);
-    });
-    for (let b = 0; b < this.model.nbodies; ++b) {
-      poseAt(poses, 0, b, p, null);
-      m.makeTranslation(p.x, p.y, p.z);
-      this.markers.setMatrixAt(b, m);
+  /// Place every body from the poses (7 per body, core world frame, pose.js) starting at
+  /// `offset` in `view`. Writes the instance matrices directly: per ellipsoid
+  /// M = [R S | p + R c] with R the body rotation, S = diag(semi-axes), c the centre.
+  update(view, offset) {
+    const out = this.bodies.instanceMatrix.array, shape = this.visualShape, vb = this.visualBodies;
+    const p = _p, q = _q;
+    for (let i = 0; i < vb.length; ++i) {
+      poseAt(view, offset, vb[i], p, q);
+      // rotation matrix of the unit quaternion (as THREE.Matrix4.compose)
+      const x2 = q.x + q.x, y2 = q.y + q.y, z2 = q.z + q.z;
+      const xx = q.x * x2, xy = q.x * y2, xz = q.x * z2, yy = q.y * y2, yz = q.y * z2, zz = q.z * z2;
+      const wx = q.w * x2, wy = q.w * y2, wz = q.w * z2;
+      const r00 = 1 - (yy + zz), r01 = xy - wz, r02 = xz + wy;
+      const r10 = xy + wz, r11 = 1 - (xx + zz), r12 = yz - wx;
+      const r20 = xz - wy, r21 = yz + wx, r22 = 1 - (xx + yy);
+      const k = 6 * i, cx = shape[k], cy = shape[k + 1], cz = shape[k + 2], sx = shape[k + 3], sy = shape[k + 4], sz = shape[k + 5];
+      const m = 16 * i; // column-major
+      out[m] = r00 * sx; out[m + 1] = r10 * sx; out[m + 2] = r20 * sx; out[m + 3] = 0;
+      out[m + 4] = r01 * sy; out[m + 5] = r11 * sy; out[m + 6] = r21 * sy; out[m + 7] = 0;
+      out[m + 8] = r02 * sz; out[m + 9] = r12 * sz; out[m + 10] = r22 * sz; out[m + 11] = 0;
+      out[m + 12] = p.x + r00 * cx + r01 * cy + r02 * cz;
+      out[m + 13] = p.y + r10 * cx + r11 * cy + r12 * cz;
+      out[m + 14] = p.z + r20 * cx + r21 * cy + r22 * cz;
+      out[m + 15] = 1;
     }
     this.bodies.instanceMatrix.needsUpdate = true;
-    this.markers.instanceMatrix.needsUpdate = true;
-    this.bodies.computeBoundingSphere();
+    this.dirty = true;
+    if (this.markers.visible) {
+      const mk = this.markers.instanceMatrix.array;
+      for (let b = 0; b < this.model.nbodies; ++b) {
+        poseAt(view, offset, b, p, null);
+        const m = 16 * b; // identity rotation, set once in setModel
+        mk[m + 12] = p.x;
+        mk[m + 13] = p.y;
+        mk[m + 14] = p.z;
+      }
+      this.markers.instanceMatrix.needsUpdate = true;
+    }
   }
 
-  /// Aim the camera at the bodies (poses in core coordinates).
-  frameAll(poses) {
+  /// Aim the camera at the bodies: `count` poses at `offset` in `view` (core coordinates).
+  frameAll(view, offset, count) {
     const box = new THREE.Box3();
     const p = new THREE.Vector3();
-    for (let b = 0; b < poses.length / POSE_STRIDE; ++b) {
-      poseAt(poses, 0, b, p, null);
+    for (let b = 0; b < count; ++b) {
+      poseAt(view, offset, b, p, null);
       box.expandByPoint(p);
     }
     box.expandByScalar(0.6);
@@ -168,6 +229,7 @@ export class Viewer {
     const dir = new THREE.Vector3(1, 0.55, 1).normalize();
     this.camera.position.copy(c).addScaledVector(dir, r / Math.sin((this.camera.fov * Math.PI) / 360));
     this.controls.update();
+    this.dirty = true;
   }
 
   /// Keep the camera's offset to a moving point (a THREE.Vector3 in core coordinates): the
@@ -179,8 +241,10 @@ export class Viewer {
       this.followInit = true;
       return;
     }
+    if (delta.x === 0 && delta.y === 0 && delta.z === 0) return;
     this.controls.target.add(delta);
     this.camera.position.add(delta);
+    this.dirty = true;
   }
 
   /// Body under a client (CSS pixel) position: {body, pointCore} or null.
@@ -189,6 +253,7 @@ export class Viewer {
     const rect = this.renderer.domElement.getBoundingClientRect();
     const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
     this.raycaster.setFromCamera(ndc, this.camera);
+    this.bodies.computeBoundingSphere(); // (the instances move every frame; only picking needs it)
     const hits = this.raycaster.intersectObject(this.bodies, false);
     if (!hits.length) return null;
     const hit = hits[0];
@@ -209,18 +274,20 @@ export class Viewer {
 
   /// Core-frame point (a THREE.Vector3) -> three.js world point, into `out`.
   coreToWorld(p, out = new THREE.Vector3()) {
-    return this.core.localToWorld(out.copy(p));
+    return out.copy(p).applyMatrix4(this.core.matrixWorld);
   }
 
   /// Draw the drag force as an arrow from `from` along `force` (core coordinates).
   showArrow(from, force, length) {
     if (!from) {
+      if (this.arrow.visible) this.dirty = true;
       this.arrow.visible = false;
       return;
     }
-    const dir = new THREE.Vector3(force[0], force[1], force[2]);
+    const dir = _dir.set(force[0], force[1], force[2]);
     const n = dir.length();
     if (n < 1e-9) {
+      if (this.arrow.visible) this.dirty = true;
       this.arrow.visible = false;
       return;
     }
@@ -228,10 +295,16 @@ export class Viewer {
     this.arrow.setDirection(dir.divideScalar(n));
     this.arrow.setLength(Math.max(length, 0.05), 0.08, 0.05);
     this.arrow.visible = true;
+    this.dirty = true;
   }
 
+  /// Draw, if anything changed since the last draw (the orbit controls' damping counts).
+  /// Returns whether it drew.
   render() {
-    this.controls.update();
+    if (performance.now() < this.controlsUntil) this.controls.update(); // (fires 'change' while the camera moves)
+    if (!this.dirty) return false;
+    this.dirty = false;
     this.renderer.render(this.scene, this.camera);
+    return true;
   }
 }
