@@ -383,8 +383,9 @@ Anthropometry computeAnthropometry(const AnthropometryInput& in) {
     row[s] = &tables::deLeva(female, kDeLevaGeometryRow[s]);
     len[s] = row[s]->length_mm / ref_stature_mm * H;
   }
-  // Drillis & Contini proportions (Winter 2009, Fig. 4.1): ankle height, shoulder and hip widths.
+  // Drillis & Contini proportions (Winter 2009, Fig. 4.1): ankle height, foot breadth, shoulder and hip widths.
   A.ankle_height = statureFraction("ankle_height", female) * H;
+  A.foot_breadth = statureFraction("foot_width", female) * H;
   const double shoulder_width = statureFraction("shoulder_width", female) * H;
   const double hip_width = statureFraction("hip_width", female) * H;
   // Leg chain (thigh HJC-KJC, shank KJC-AJC) stands vertically above the ankle.

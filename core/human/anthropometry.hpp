@@ -81,6 +81,7 @@ struct Anthropometry {
   double pelvis_height = 0.0; ///< standing height of the pelvis origin (mid-hip) above the soles [m]
   double ankle_height = 0.0;  ///< ankle joint centre above the sole [m] (0.039 H, Drillis & Contini)
   double heel_offset = 0.0;   ///< heel (pternion) behind the ankle centre along -x [m]
+  double foot_breadth = 0.0;  ///< foot breadth across the metatarsal heads [m] (0.055 H, Drillis & Contini)
 
   double totalMass() const;
   /// Whole-body CoM in the standing world frame (feet on z = 0, zero configuration).
