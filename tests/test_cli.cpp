@@ -603,3 +603,45 @@ TEST(CliMocap, BadInputs) {
   expectBadInput("mocap " + test::sourcePath("data/mocap/cmu_02_01_walk.bvh") + " --unit furlong --csv " + tmp("x.csv"),
                  {"--unit"});
 }
+
+TEST(Cli, StandScenarioWritesFootLoadsAndChecksContactOptions) {
+  // Quiet standing on the compliant ground: per-foot force and CoP columns, the two feet
+  // together carry the body weight (docs/contact.md; 0.6 s: the landing has settled).
+  CliRun r = run("simulate --scenario stand --duration 0.6 --every 100 --csv " + tmp("stand.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(readText(tmp("stand.csv")));
+  std::string header, line, last;
+  std::getline(in, header);
+  std::vector<std::string> cols;
+  {
+    std::istringstream hs(header);
+    std::string c;
+    while (std::getline(hs, c, ',')) cols.push_back(c);
+  }
+  for (const char* c : {"r_foot:fx", "r_foot:fz", "r_foot:cop_x", "l_foot:cop_z", "l_foot:fz"})
+    EXPECT_NE(std::find(cols.begin(), cols.end(), c), cols.end()) << c;
+  while (std::getline(in, line)) last = line;
+  std::vector<double> x;
+  std::istringstream ls(last);
+  std::string cell;
+  while (std::getline(ls, cell, ',')) x.push_back(std::stod(cell));
+  ASSERT_EQ(x.size(), cols.size());
+  auto col = [&](const char* n) { return x[std::find(cols.begin(), cols.end(), n) - cols.begin()]; };
+  const double weight = buildHuman(HumanParams()).totalMass() * 9.81;
+  EXPECT_NEAR((col("r_foot:fz") + col("l_foot:fz")) / weight, 1.0, 1e-2);
+  EXPECT_NEAR(col("r_foot:cop_z"), 0.0, 1e-12);
+  EXPECT_LT(col("r_foot:cop_y"), 0.0);  // the right foot is on the right (-y)
+  EXPECT_GT(col("l_foot:cop_y"), 0.0);
+  // No foot columns without the ground; contact options are checked and scenario-only.
+  r = run("simulate --scenario stand --ground off --duration 0.01 --csv " + tmp("noground.csv"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(readText(tmp("noground.csv")).find("r_foot:fz"), std::string::npos);
+  expectBadInput("simulate --scenario stand --friction -1 --csv " + tmp("x.csv"), {"--friction", "[0, 10]"});
+  expectBadInput("simulate --scenario stand --stiffness 0 --csv " + tmp("x.csv"), {"--stiffness", "(0, "});
+  expectBadInput("simulate --scenario stand --ground maybe --csv " + tmp("x.csv"), {"--ground", "on"});
+  expectBadInput("simulate --scenario stand --contact-model rigid --csv " + tmp("x.csv"), {"--contact-model", "compliant"});
+  expectBadInput("simulate --model " + kPendulum + " --duration 1 --dt 0.1 --friction 0.5 --csv " + tmp("x.csv"),
+                 {"--friction", "--scenario"});
+  r = run("simulate --help");
+  EXPECT_NE(r.out.find("<foot>:cop_x"), std::string::npos);
+}

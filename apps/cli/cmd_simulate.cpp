@@ -38,25 +38,68 @@ const std::vector<OptionSpec>& specs() {
       {"--every", "N", "write every N-th step (default 1)"},
       {"--scenario", "NAME", "run a ready-made scenario of the human instead of --model: " + scenarioList()},
       {"--humans", "K", "scenario: number of humans, in [1, 1000] (default 1)"},
+      {"--ground", "on|off", "scenario: the ground half-space (default: the scenario's; docs/contact.md)"},
+      {"--ground-height", "Z", "scenario: ground plane height [m], in [-1000, 1000] (default 0)"},
+      {"--friction", "MU", "scenario: ground friction coefficient, in [0, 10] (default 0.8)"},
+      {"--contact-model", "NAME", "scenario: compliant (Hunt-Crossley + smooth Coulomb; the only model so far)"},
+      {"--stiffness", "K", "scenario: contact stiffness k [N/m^p], in (0, 1e12] (default 1e6)"},
+      {"--stiffness-exponent", "P", "scenario: exponent p of the depth, in [1, 3] (default 1.5)"},
+      {"--dissipation", "C", "scenario: Hunt-Crossley dissipation c [s/m], in [0, 1000] (default 2)"},
+      {"--transition-velocity", "VS", "scenario: smooth-friction transition velocity [m/s], in (0, 10] (default 0.05)"},
+      {"--self-collision", "on|off", "scenario: contact between non-adjacent segments of a human (default off)"},
+      {"--body-collision", "on|off", "scenario: contact between the segments of different humans (default off)"},
   };
   return s;
 }
 
-// The CSV header: time, q:<coordinate>, v:<dof>, energies, momentum, and with tau_columns
-// tau:<dof>.
-void writeHeader(std::FILE* f, const Model& model, bool tau_columns) {
+// Contact options: scenario runs only.
+const char* const kContactOptions[] = {"--ground",           "--ground-height", "--friction",
+                                       "--contact-model",    "--stiffness",     "--stiffness-exponent",
+                                       "--dissipation",      "--transition-velocity", "--self-collision",
+                                       "--body-collision"};
+
+bool onOff(const Args& args, const std::string& name, bool def) {
+  return args.choice(name, {"on", "off"}, def ? "on" : "off") == "on";
+}
+
+// The scenario's ground and contact settings with the given options over them (each checked
+// here with the option's name, then by the core).
+void applyContactOptions(const Args& args, Simulator& sim) {
+  Ground g = sim.ground();
+  g.enabled = onOff(args, "--ground", g.enabled);
+  g.height = args.number("--ground-height", -1000.0, 1000.0, false, g.height, false);
+  g.friction = args.number("--friction", 0.0, 10.0, false, g.friction, false);
+  sim.setGround(g);
+  ContactSettings c = sim.contactSettings();
+  c.model = contactModelFromName(args.choice("--contact-model", {"compliant"}, "compliant"));
+  c.compliant.stiffness = args.number("--stiffness", 0.0, 1e12, true, c.compliant.stiffness, false);
+  c.compliant.exponent = args.number("--stiffness-exponent", 1.0, 3.0, false, c.compliant.exponent, false);
+  c.compliant.dissipation = args.number("--dissipation", 0.0, 1000.0, false, c.compliant.dissipation, false);
+  c.compliant.transition_velocity =
+      args.number("--transition-velocity", 0.0, 10.0, true, c.compliant.transition_velocity, false);
+  c.self_collision = onOff(args, "--self-collision", c.self_collision);
+  c.body_collision = onOff(args, "--body-collision", c.body_collision);
+  sim.setContactSettings(c);
+}
+
+// The CSV header: time, q:<coordinate>, v:<dof>, energies, momentum, with tau_columns
+// tau:<dof>, and per foot body F the six columns F:fx..fz, F:cop_x..cop_z.
+void writeHeader(std::FILE* f, const Model& model, bool tau_columns, const std::vector<int>& feet = {}) {
   std::fprintf(f, "time");
   for (const auto& n : configurationNames(model)) std::fprintf(f, ",q:%s", n.c_str());
   for (const auto& n : model.dof_names) std::fprintf(f, ",v:%s", n.c_str());
   std::fprintf(f, ",kinetic,potential,energy,h_ang_x,h_ang_y,h_ang_z,h_lin_x,h_lin_y,h_lin_z");
   if (tau_columns)
     for (const auto& n : model.dof_names) std::fprintf(f, ",tau:%s", n.c_str());
+  for (int b : feet)
+    for (const char* c : {"fx", "fy", "fz", "cop_x", "cop_y", "cop_z"})
+      std::fprintf(f, ",%s:%s", model.body_names[b].c_str(), c);
   std::fputc('\n', f);
 }
 
-// One CSV row in the header's order; tau == nullptr: no tau columns.
+// One CSV row in the header's order; tau == nullptr: no tau columns; feet: the foot loads.
 void writeRow(std::FILE* f, double t, const VecX& q, const VecX& v, double kinetic, double potential, const Force& h,
-              const VecX* tau) {
+              const VecX* tau, const std::vector<FootLoad>* feet = nullptr) {
   std::fprintf(f, "%.17g", t);
   for (Eigen::Index k = 0; k < q.size(); ++k) std::fprintf(f, ",%.17g", q[k]);
   for (Eigen::Index k = 0; k < v.size(); ++k) std::fprintf(f, ",%.17g", v[k]);
@@ -64,6 +107,10 @@ void writeRow(std::FILE* f, double t, const VecX& q, const VecX& v, double kinet
   for (int k = 0; k < 6; ++k) std::fprintf(f, ",%.17g", h[k]);
   if (tau)
     for (Eigen::Index k = 0; k < tau->size(); ++k) std::fprintf(f, ",%.17g", (*tau)[k]);
+  if (feet)
+    for (const FootLoad& l : *feet)
+      std::fprintf(f, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", l.force.x(), l.force.y(), l.force.z(), l.cop.x(),
+                   l.cop.y(), l.cop.z());
   std::fputc('\n', f);
 }
 
@@ -72,6 +119,7 @@ void writeRow(std::FILE* f, double t, const VecX& q, const VecX& v, double kinet
 struct CsvRun {
   const Model& model;
   bool tau_columns;
+  std::vector<int> feet;  ///< foot bodies with force and CoP columns
   std::function<void(long long)> step;
   std::function<void(std::FILE*)> row;
 };
@@ -83,7 +131,7 @@ int simulateToCsv(const CsvRun& run, const std::string& label, double dt, long l
                   const std::string& csv) {
   std::FILE* f = std::fopen(csv.c_str(), "w");
   if (!f) throw UsageError("--csv \"" + csv + "\": cannot open for writing");
-  writeHeader(f, run.model, run.tau_columns);
+  writeHeader(f, run.model, run.tau_columns, run.feet);
   run.row(f);
   installInterruptHandler();
   Progress progress(label, steps * dt);
@@ -136,13 +184,16 @@ int simulateScenario(const Args& args) {
   std::unique_ptr<Simulator> sim = makeScenario(name, static_cast<int>(humans), alg);
   sim->setTimeStep(dt);
   if (args.has("--integrator")) sim->setIntegrator(integratorFromName(args.choice("--integrator", {"euler", "rk4"}, "rk4")));
+  applyContactOptions(args, *sim);
 
-  // Rows: the state, energies, momentum and the generalized forces of the step (controls,
-  // limits, holding torques of locked DOFs).
-  const CsvRun run{sim->model(), true, [&](long long) { sim->step(1); },
+  // Rows: the state, energies, momentum, the generalized forces of the step (controls,
+  // limits, holding torques of locked DOFs) and every foot's ground force and CoP.
+  const bool ground = sim->ground().enabled;
+  const CsvRun run{sim->model(), true, ground ? sim->contactShapes().feet : std::vector<int>{},
+                   [&](long long) { sim->step(1); },
                    [&](std::FILE* f) {
                      writeRow(f, sim->time(), sim->q(), sim->v(), sim->kineticEnergy(), sim->potentialEnergy(),
-                              sim->momentumWorld(), &sim->jointTorques());
+                              sim->momentumWorld(), &sim->jointTorques(), ground ? &sim->footLoads() : nullptr);
                    }};
   const long long steps = static_cast<long long>(std::ceil(duration / dt - 1e-9));
   return simulateToCsv(run, "simulate " + name, dt, steps, every, csv);
@@ -155,14 +206,20 @@ int cmdSimulate(const std::vector<std::string>& argv) {
   if (args.help()) {
     std::cout << usage("simulate",
                        "--model FILE --duration S --dt H [--integrator euler|rk4] [--algorithm aba|crba|lagrange] --csv OUT\n"
-                       "       anthrodyn simulate --scenario NAME [--humans K] [--duration S] [--dt H] [--algorithm aba|lagrange] --csv OUT",
+                       "       anthrodyn simulate --scenario NAME [--humans K] [--duration S] [--dt H] [--algorithm aba|lagrange]\n"
+                       "                  [--ground on|off] [--friction MU] [--stiffness K] [... contact options] --csv OUT",
                        "Free simulation (zero joint torques, gravity only) from the initial state. Writes a header\n"
                        "line, then one row per written step:\n"
                        "  time, q:<coordinate> (nq), v:<dof> (nv), kinetic, potential, energy [J],\n"
                        "  h_ang_x..z [N m s] (about the world origin), h_lin_x..z [N s] (world frame).\n"
                        "With --scenario (controlled humans, core/sim/scenarios.hpp; default duration the scenario's\n"
                        "own, dt 1 ms, RK4) the rows also carry tau:<dof>, the generalized forces of the step\n"
-                       "(controls, limits, holding torques of locked DOFs).\n"
+                       "(controls, limits, holding torques of locked DOFs), and with the ground on, per foot <foot> (r_foot, l_foot;\n"
+                       "h<k>/r_foot, ... for several humans) the columns <foot>:fx, <foot>:fy, <foot>:fz [N]\n"
+                       "(total ground force on the foot, world) and <foot>:cop_x, <foot>:cop_y, <foot>:cop_z [m]\n"
+                       "(centre of pressure on the ground plane), from the first evaluation of the step.\n"
+                       "Scenarios drop and stand run on the compliant ground (docs/contact.md); the contact\n"
+                       "options (--ground ... --body-collision) change it and apply to --scenario runs only.\n"
                        "Progress goes to stderr when it is a terminal; Ctrl-C stops and keeps the rows so far\n"
                        "(exit code 130).",
                        specs());
@@ -170,6 +227,8 @@ int cmdSimulate(const std::vector<std::string>& argv) {
   }
   if (args.has("--scenario")) return simulateScenario(args);
   if (args.has("--humans")) throw UsageError("--humans applies to --scenario runs only");
+  for (const char* o : kContactOptions)
+    if (args.has(o)) throw UsageError(std::string(o) + " applies to --scenario runs only (a --model run has no contact)");
   const double duration = args.number("--duration", 0.0, 1e6, true, 0.0, true);
   const double dt = args.number("--dt", 0.0, 1.0, true, 0.0, true);
   if (dt > duration) throw UsageError("--dt = " + args.get("--dt", "") + ": must be <= --duration = " + args.get("--duration", ""));
@@ -202,7 +261,7 @@ int cmdSimulate(const std::vector<std::string>& argv) {
   const VecX tau = VecX::Zero(model.nv);
   double t = 0.0;
   auto dynamics = [&](const VecX& qq, const VecX& vv, VecX& a) { a = fd(model, qq, vv, tau); };
-  const CsvRun run{model, false,
+  const CsvRun run{model, false, {},
                    [&](long long s) {
                      step(integ, model, ws, q, v, dt, dynamics);
                      t = s * dt;

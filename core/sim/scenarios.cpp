@@ -1,8 +1,12 @@
 #include "core/sim/scenarios.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "core/algorithms/kinematics.hpp"
+#include "core/contact/collision.hpp"
+#include "core/contact/shapes.hpp"
 #include "core/human/human.hpp"
 
 namespace anthrodyn {
@@ -21,6 +25,9 @@ const Info kScenarios[] = {
     {"twist", "cat-like reorientation with zero angular momentum: the trunk circles its bend", 6.0},
     {"freefall", "gravity, no control: thrown upwards with a spin", 1.2},
     {"free", "no gravity, no control: a gentle spin with limb motion", 5.0},
+    {"drop", "on the ground: a relaxed human falls from 1 m, lands and comes to rest", 2.5},
+    {"stand", "on the ground: quiet standing, joint angles held; the ground carries the weight", 2.0},
+    {"topple", "on the ground: a standing body leaning forward goes limp, falls over and comes to rest", 3.0},
 };
 
 const Info& info(const std::string& name) {
@@ -30,6 +37,11 @@ const Info& info(const std::string& name) {
   for (const Info& i : kScenarios) list += std::string(list.empty() ? "" : ", ") + i.name;
   throw std::invalid_argument("scenario \"" + name + "\": must be one of " + list);
 }
+
+/// Forward lean of the standing posture [rad] (leanAtAnkles).
+constexpr double kStandLean = 0.05;
+/// Forward lean of topple [rad]: the CoM well in front of the toes.
+constexpr double kToppleLean = 0.25;
 
 /// Phase with a smooth start: phi(0) = 0, phi'(0) = 0, phi' -> w after a few tau.
 double rampedPhase(double t, double w, double tau) { return w * (t - tau * (1.0 - std::exp(-t / tau))); }
@@ -48,6 +60,43 @@ int humanDof(const std::string& n) {
   for (size_t j = 0; j < names.size(); ++j)
     if (names[j] == n) return static_cast<int>(j);
   throw std::logic_error("scenario: no human DOF \"" + n + "\"");
+}
+
+/// Quiet standing posture (Winter 1995: the CoM about 5 cm in front of the ankles): human
+/// `root` turned forward by alpha [rad] about its ankle axis, the ankles dorsiflexed by alpha so
+/// that the feet stay flat where they were. q is the standing configuration.
+void leanAtAnkles(const Model& m, int root, double alpha, const std::vector<std::string>& ankle_dofs, int base,
+                  VecX& q) {
+  Data d(m);
+  forwardKinematics(m, d, q);
+  const int foot = root + static_cast<int>(Segment::RFoot);
+  const Vec3 ankle = bodyPointWorld(d, foot, Vec3::Zero()) - bodyPointWorld(d, root, Vec3::Zero());  // from the pelvis
+  const Eigen::AngleAxisd R(alpha, Vec3::UnitY());  // top forward (+x)
+  const int qi = m.idx_q[root];
+  q.segment<3>(qi) += ankle - R * ankle;  // the ankle axis stays where it is
+  const Eigen::Quaterniond quat(R);
+  q.segment<4>(qi + 3) << quat.x(), quat.y(), quat.z(), quat.w();
+  for (const std::string& n : ankle_dofs) q[m.qIndexOfDof(base + humanDof(n))] = alpha;
+}
+
+/// Human `root` (kHumanBodies bodies) turned forward by alpha [rad] about its pelvis, then
+/// raised so that its lowest ground shape just touches the ground g.
+void tiltOntoGround(const Model& m, const ContactShapes& shapes, const Ground& g, int root, double alpha, VecX& q) {
+  const int qi = m.idx_q[root];
+  const Eigen::Quaterniond quat(Eigen::AngleAxisd(alpha, Vec3::UnitY()));  // top forward (+x)
+  q.segment<4>(qi + 3) << quat.x(), quat.y(), quat.z(), quat.w();
+  Data d(m);
+  forwardKinematics(m, d, q);
+  double deepest = -HUGE_VAL;
+  for (const ContactShape& s : shapes.shapes) {
+    if (!s.ground || s.body < root || s.body >= root + kHumanBodies) continue;
+    WorldShape w;
+    w.c = bodyPointWorld(d, s.body, s.center);
+    w.R = bodyRotationWorld(d, s.body) * s.axes;
+    w.a = s.semi_axes;
+    deepest = std::max(deepest, shapeGroundContact(w, g).depth);
+  }
+  q[qi + 2] += deepest;  // along z: the default ground's normal
 }
 
 class Setup {
@@ -102,6 +151,10 @@ std::unique_ptr<Simulator> makeScenario(const std::string& name, int humans, Alg
   VecX q = m.neutral(), v = VecX::Zero(m.nv);
   const bool weightless = name == "astronaut" || name == "twist" || name == "free";
   s.setGravity(weightless ? Vec3::Zero() : Vec3(0.0, 0.0, -9.81));
+  s.setContactShapes(humanContactShapes(m, std::vector<HumanParams>(humans)));
+  Ground ground;
+  ground.enabled = name == "drop" || name == "stand" || name == "topple";
+  s.setGround(ground);
 
   const std::vector<int> roots = humanRoots(m);
   for (int k = 0; k < humans; ++k) {
@@ -139,6 +192,14 @@ std::unique_ptr<Simulator> makeScenario(const std::string& name, int humans, Alg
       };
       for (const char* n : {"r_hip_flexion", "l_hip_flexion"}) s.setAngleTrajectory(h.dof(n), tuck(hip));
       for (const char* n : {"r_knee_flexion", "l_knee_flexion"}) s.setAngleTrajectory(h.dof(n), tuck(knee));
+    } else if (name == "drop") {
+      q[m.idx_q[roots[k]] + 2] += 1.0;  // 1 m up: the free root's q = [p; quat]
+    } else if (name == "stand") {
+      leanAtAnkles(m, roots[k], kStandLean, {"r_ankle_dorsiflexion", "l_ankle_dorsiflexion"}, m.idx_v[roots[k]], q);
+      for (const std::string& n : humanDofNames())
+        if (m.dofHasCoordinate(h.dof(n))) s.setControl(h.dof(n), ControlMode::Angle, q[m.qIndexOfDof(h.dof(n))]);
+    } else if (name == "topple") {
+      tiltOntoGround(m, s.contactShapes(), s.ground(), roots[k], kToppleLean, q);
     } else if (name == "twist") {
       // The trunk bend direction circles: (flexion, lateral bending) = B (1 - cos phi, sin phi)
       // at the lumbar and thoracic joints; arms, legs and head locked.

@@ -15,6 +15,18 @@
 //  twist      cat-like reorientation with zero angular momentum: the trunk circles its
 //             bend (lumbar flexion / lateral bending trajectories), the legs and head
 //             locked; the body turns about its long axis.
+//  drop       on the ground (compliant contact): a relaxed human (no control, joint limits
+//             on) falls from 1 m (soles 1 m above the ground), lands and comes to rest.
+//  stand      on the ground: quiet standing, leaning 0.05 rad forward at the ankles (the CoM
+//             ~5 cm in front of them), every joint angle held there by angle control; the
+//             ground reaction carries the body weight.
+//  topple     on the ground: the upright body turned 0.25 rad forward, resting on its toes,
+//             goes limp (no control, limits on), falls over and comes to rest.
+//
+// Every scenario uses humanContactShapes. The ground (z = 0, Ground defaults) is ON for
+// drop, stand and topple and OFF for the others: the weightless presets have nothing to
+// stand on, and freefall and somersault are flights whose point (parabolic CoM, conserved
+// angular momentum) would end on landing within their durations.
 #pragma once
 
 #include <memory>

@@ -25,6 +25,8 @@ void carrySettings(const Simulator& from, Simulator& to) {
   to.setLimitsEnabled(from.limitsEnabled());
   to.setTrackingTimeConstant(from.trackingTimeConstant());
   to.setGravity(from.model().gravity);
+  to.setGround(from.ground());
+  to.setContactSettings(from.contactSettings());
 }
 
 /// The human of `from` that new human h comes from, or nullptr (a new human, or a
@@ -207,6 +209,12 @@ void Scene::rebuild(const std::vector<HumanParams>& hs, const std::vector<int>& 
     throw std::logic_error("scene model: " + std::to_string(rs.size()) + " trees for " + std::to_string(hs.size()) +
                            " humans");
   auto sim = std::make_unique<Simulator>(std::move(m));
+  sim->setContactShapes(humanContactShapes(sim->model(), hs));
+  if (!sim_) {  // a new scene stands on the ground
+    Ground g;
+    g.enabled = true;
+    sim->setGround(g);
+  }
   if (sim_) {
     carrySettings(*sim_, *sim);
     carryState(*sim_, ranges_, *sim, rs, from);

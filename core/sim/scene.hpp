@@ -5,7 +5,8 @@
 // Every edit (setHumans, addHuman, removeHuman, setHuman, setHumanCount) rebuilds the model
 // (buildScene) and a new Simulator, and carries over
 //  * the settings: algorithm, integrator, dt, acceleration solver, limits on/off, tracking
-//    time constant, gravity;
+//    time constant, gravity, ground and contact settings (a new Scene has the ground on;
+//    the collision shapes are always humanContactShapes of the new model);
 //  * each kept human's state (its slice of q and v; the root coordinates are a displacement
 //    from that human's standing pose on the grid, core/human/human.hpp) and its controls
 //    (mode and target of every DOF that is not Free; an angle trajectory of a preset
@@ -16,7 +17,7 @@
 // the human and the field) the Scene is left as it was.
 //
 // runScenario replaces everything by a core preset (core/sim/scenarios.hpp) with as many
-// humans as now: default humans, the preset's dt, integrator, solver, gravity and controls;
+// humans as now: default humans, the preset's dt, integrator, solver, gravity, ground and controls;
 // only the algorithm is kept (limits and tracking time constant return to their defaults).
 #pragma once
 

@@ -6,8 +6,9 @@
 //   one step (stepOnce):
 //       gatherState -> integrator (evaluate per stage) -> finite check -> scatterState
 //   one dynamics evaluation (evaluate):
-//       controlAccelerations -> limits.engage -> external forces on the reduced bodies ->
-//       prescribed dynamics -> limits.release (+ re-solve) -> finite check -> record
+//       controlAccelerations -> limits.engage -> external forces on the reduced bodies
+//       (applied point forces, then the contact stage: collide -> compliant forces,
+//       core/contact/contact_stage.hpp) -> prescribed dynamics -> limits.release (+ re-solve) -> finite check -> record
 #include "core/sim/simulator.hpp"
 
 #include <algorithm>
@@ -45,7 +46,8 @@ int dofOfCoordinate(const Model& model, int qi) {
 
 /// The reduced model for one lock set and every workspace sized from it.
 struct ReducedStage {
-  ReducedStage(const Model& full, const std::vector<char>& locked, const VecX& q_full, Algorithm alg)
+  ReducedStage(const Model& full, const std::vector<char>& locked, const VecX& q_full, Algorithm alg,
+               const ContactShapes& shapes, const PairFilter* filter)
       // The Lagrange solver needs positive-definite bodies: partly locked joints stay whole.
       : r(reduceModel(full, locked, q_full, alg != Algorithm::Lagrange)),
         ws(r.model),
@@ -54,7 +56,8 @@ struct ReducedStage {
         targets(r.model.nv),
         fext(r.model.nbodies(), Force::Zero()),
         q(VecX::Zero(r.model.nq)),
-        v(VecX::Zero(r.model.nv)) {}
+        v(VecX::Zero(r.model.nv)),
+        contact(full, r, shapes, filter) {}
 
   ReducedModel r;
   IntegratorWorkspace ws;
@@ -63,13 +66,19 @@ struct ReducedStage {
   DofTargets targets;
   ExternalForces fext;
   VecX q, v;  ///< the reduced state being integrated
+  ContactStage contact;
 };
 
 }  // namespace
 
 struct Simulator::Impl {
   explicit Impl(Model m)
-      : full(std::move(m)), q(full.neutral()), v(VecX::Zero(full.nv)), controls(full.nv), out(full) {
+      : full(std::move(m)),
+        q(full.neutral()),
+        v(VecX::Zero(full.nv)),
+        controls(full.nv),
+        shapes(visualContactShapes(full)),
+        out(full) {
     q_reset = q;
     v_reset = v;
     out.clear(q, v);
@@ -89,6 +98,11 @@ struct Simulator::Impl {
   Controls controls;
   std::vector<PointForce> ext;
   int nlocked = 0;
+  Ground ground;
+  ContactSettings contact;
+  ContactShapes shapes;
+  std::unique_ptr<PairFilter> filter;  // built when segment contact is first wanted
+  std::vector<PointForce> ext_out;     // ext + the recorded contact forces, for the outputs
 
   // ---- reduced model (locked DOFs welded) ----------------------------------------
   std::unique_ptr<ReducedStage> red;
@@ -103,12 +117,16 @@ struct Simulator::Impl {
   /// Rebuild the reduced stage if the lock set changed (allocates; never inside step), and
   /// size the test-force solver for the DOFs that can be prescribed.
   void ensureReduced() {
+    if ((contact.self_collision || contact.body_collision) && !filter) {
+      filter = std::make_unique<PairFilter>(full, shapes);
+      dirty = true;
+    }
     if (dirty) rebuild(alg);
     const bool tf = solver == AccelerationSolver::TestForce;
     red->dynamics.setSolver(solver, tf ? maxPrescribedDofs(controls, red->r, limits_on) : 0);
   }
   void rebuild(Algorithm a) {
-    red = std::make_unique<ReducedStage>(full, controls.lockedMask(), q, a);
+    red = std::make_unique<ReducedStage>(full, controls.lockedMask(), q, a, shapes, filter.get());
     dirty = false;
     out.invalidate();  // the holding torques belong to the lock set
   }
@@ -122,6 +140,7 @@ struct Simulator::Impl {
     t = 0.0;
     dirty = true;  // locked values may have changed
     out.clear(q, v);
+    if (red) red->contact.clearRecord();
   }
 
   double trackingT() const { return std::max(T_track, 2.0 * dt); }
@@ -136,13 +155,34 @@ struct Simulator::Impl {
     if (bad >= 0) fail(stage, bad);
   }
 
-  /// External forces on the reduced bodies at configuration qs, or nullptr if there are none.
-  const ExternalForces* reducedExternalForces(const VecX& qs) {
-    if (ext.empty()) return nullptr;
+  /// External forces on the reduced bodies at the state (qs, vs): the applied point forces
+  /// and the contact forces; nullptr if there are none. record: the contacts are the outputs.
+  const ExternalForces* reducedExternalForces(const VecX& qs, const VecX& vs, bool record) {
+    ContactStage& cs = red->contact;
+    const bool touching = cs.active(ground, contact);
+    if (record && !touching) cs.clearRecord();
+    if (ext.empty() && !touching) return nullptr;
     Data& data = red->dynamics.data();
-    forwardKinematics(red->r.model, data, qs);
+    if (touching)
+      forwardKinematics(red->r.model, data, qs, vs);
+    else
+      forwardKinematics(red->r.model, data, qs);
     pointForcesOnReducedBodies(red->r, ext, data.X0, red->fext);
+    if (touching) cs.apply(data, ground, contact, red->fext, record);
     return &red->fext;
+  }
+
+  /// ext and the recorded contact forces as point forces on full-model bodies (the outputs'
+  /// RNEA; allocates, outside the step).
+  const std::vector<PointForce>& outputForces() {
+    ext_out = ext;
+    const ContactStage& cs = red->contact;
+    for (int k = 0; k < cs.contactCount(); ++k) {
+      const Contact& c = cs.contacts()[k];
+      ext_out.push_back({c.body, c.point_body, c.force()});
+      if (c.other >= 0) ext_out.push_back({c.other, c.other_point_body, -c.force()});
+    }
+    return ext_out;
   }
 
   /// One prescribed-dynamics solve with the current targets; returns the prescribed count.
@@ -157,7 +197,7 @@ struct Simulator::Impl {
     const int bad = controlAccelerations(controls, s.r, qs, vs, ts, trackingT(), s.targets);
     if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
     if (limits_on) s.limits.engage(s.r.model, qs, vs, limitT(), s.targets);
-    const ExternalForces* fe = reducedExternalForces(qs);
+    const ExternalForces* fe = reducedExternalForces(qs, vs, record);
     int m = solve(qs, vs, ts, fe);
     // A limit can only push: release the bounds whose constraint torque would pull and
     // solve again (one active-set pass).
@@ -331,13 +371,38 @@ void Simulator::step(int n) {
 
 const VecX& Simulator::acceleration() const { return impl_->out.acceleration(); }
 const VecX& Simulator::jointTorques() const {  // with the holding torques of locked DOFs
-  const Impl& s = *impl_;
-  return s.out.jointTorques(s.full, s.controls, s.ext);
+  Impl& s = *impl_;
+  return s.out.jointTorques(s.full, s.controls, s.outputForces());
 }
 const std::vector<Force>& Simulator::jointForces() const {
-  const Impl& s = *impl_;
-  return s.out.jointForces(s.full, s.controls, s.ext);
+  Impl& s = *impl_;
+  return s.out.jointForces(s.full, s.controls, s.outputForces());
 }
+
+void Simulator::setGround(const Ground& g) { impl_->ground = checkedGround(g); }
+const Ground& Simulator::ground() const { return impl_->ground; }
+void Simulator::setContactSettings(const ContactSettings& c) {
+  checkContactSettings(c);
+  impl_->contact = c;
+}
+const ContactSettings& Simulator::contactSettings() const { return impl_->contact; }
+void Simulator::setContactShapes(const ContactShapes& shapes) {
+  Impl& s = *impl_;
+  checkContactShapes(s.full, shapes);
+  s.shapes = shapes;
+  s.filter.reset();  // rebuilt from the new shapes when wanted
+  s.dirty = true;    // the stage points at the shapes
+  s.red->contact = ContactStage();
+}
+const ContactShapes& Simulator::contactShapes() const { return impl_->shapes; }
+const std::vector<Contact>& Simulator::contacts() const { return impl_->red->contact.contacts(); }
+int Simulator::contactCount() const { return impl_->red->contact.contactCount(); }
+const std::vector<FootLoad>& Simulator::footLoads() const { return impl_->red->contact.footLoads(); }
+int Simulator::maxContacts() const {
+  impl_->ensureReduced();
+  return impl_->red->contact.maxContacts();
+}
+long Simulator::contactOverflow() const { return impl_->red->contact.overflow(); }
 
 double Simulator::kineticEnergy() const {
   const Impl& s = *impl_;

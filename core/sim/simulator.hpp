@@ -17,6 +17,10 @@
 
 #include "core/algorithms/forward_dynamics.hpp"
 #include "core/algorithms/integrators.hpp"
+#include "core/contact/contact_settings.hpp"
+#include "core/contact/contact_stage.hpp"
+#include "core/contact/ground.hpp"
+#include "core/contact/shapes.hpp"
 #include "core/control/control_laws.hpp"
 #include "core/control/prescribed_dynamics.hpp"
 #include "core/multibody/forces.hpp"
@@ -89,6 +93,30 @@ class Simulator {
   /// until cleared. body out of range -> std::invalid_argument.
   void setExternalForce(int body, const Vec3& point_body, const Vec3& force_world);
   void clearExternalForces();
+
+  // ---- contact (docs/contact.md) --------------------------------------------------
+  /// The ground half-space (checkedGround: throws std::invalid_argument naming the field;
+  /// settings unchanged). A Simulator starts with the ground off (Ground::enabled = false).
+  void setGround(const Ground& g);
+  const Ground& ground() const;  ///< with a unit normal
+  /// Contact model and parameters (checkContactSettings). Turning self or body collision on
+  /// builds the pair filter (allocates) before the next step.
+  void setContactSettings(const ContactSettings& s);
+  const ContactSettings& contactSettings() const;
+  /// Collision shapes on full-model bodies (checkContactShapes). The default is
+  /// visualContactShapes(model()); the human scenarios and Scene set humanContactShapes.
+  void setContactShapes(const ContactShapes& shapes);
+  const ContactShapes& contactShapes() const;
+  /// The contacts of the first dynamics evaluation of the last step: entries [0, contactCount()).
+  const std::vector<Contact>& contacts() const;
+  int contactCount() const;
+  /// Per foot of contactShapes().feet (in that order): total ground force and centre of
+  /// pressure, from the same contacts.
+  const std::vector<FootLoad>& footLoads() const;
+  /// The most contacts one evaluation can hold (ground shapes + ContactStage::kPairsPerShape
+  /// per segment shape); overlapping pairs beyond it get no force and are counted here:
+  int maxContacts() const;
+  long contactOverflow() const;
 
   // ---- stepping -----------------------------------------------------------------------
   /// n fixed steps of timeStep(). Throws std::runtime_error naming the stage and the

@@ -1,0 +1,181 @@
+#include "core/contact/contact_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/algorithms/kinematics.hpp"
+#include "core/contact/compliant.hpp"
+
+namespace anthrodyn {
+
+ContactStage::ContactStage(const Model& full, const ReducedModel& r, const ContactShapes& shapes,
+                           const PairFilter* filter)
+    : r_(&r), shapes_(&shapes), filter_(filter), placed_(shapes.shapes.size()), world_(shapes.shapes.size()),
+      foot_of_body_(full.nbodies(), -1) {
+  for (size_t k = 0; k < shapes.shapes.size(); ++k) {
+    const ContactShape& s = shapes.shapes[k];
+    const Transform& X = r.X_body[s.body];  // fullbody_X_reducedbody
+    placed_[k].rbody = r.body[s.body];
+    placed_[k].center = X.pointInverse(s.center);
+    placed_[k].axes = X.E.transpose() * s.axes;
+    if (s.ground) ground_shapes_.push_back(static_cast<int>(k));
+    if (s.segments) segment_shapes_.push_back(static_cast<int>(k));
+  }
+  boxes_.resize(segment_shapes_.size());
+  const int max_pairs = kPairsPerShape * static_cast<int>(segment_shapes_.size());
+  broad_ = SweepAndPrune(static_cast<int>(segment_shapes_.size()), max_pairs);
+  scratch_.resize(ground_shapes_.size() + max_pairs);
+  recorded_.resize(scratch_.size());
+  for (int b : shapes.feet) {
+    foot_of_body_[b] = static_cast<int>(feet_.size());
+    FootLoad f;
+    f.body = b;
+    feet_.push_back(f);
+  }
+}
+
+bool ContactStage::active(const Ground& g, const ContactSettings& s) const {
+  return (g.enabled && !ground_shapes_.empty()) ||
+         ((s.self_collision || s.body_collision) && segment_shapes_.size() > 1);
+}
+
+void ContactStage::clearRecord() {
+  recorded_count_ = 0;
+  for (FootLoad& f : feet_) {
+    f.force.setZero();
+    f.cop.setZero();
+    f.contacts = 0;
+  }
+}
+
+void ContactStage::placeShapes(const Data& data) {
+  for (size_t k = 0; k < placed_.size(); ++k) {
+    const Placed& p = placed_[k];
+    const Transform& X0 = data.X0[p.rbody];  // body_X_world
+    WorldShape& w = world_[k];
+    w.c = X0.pointInverse(p.center);
+    w.R = X0.E.transpose() * p.axes;
+    w.a = shapes_->shapes[k].semi_axes;
+  }
+}
+
+int ContactStage::groundContacts(const Ground& g, std::vector<Contact>& out, int n) const {
+  for (int k : ground_shapes_) {
+    const ContactGeometry c = shapeGroundContact(world_[k], g);
+    if (!(c.depth > 0.0)) continue;
+    Contact& o = out[n++];
+    o.body = shapes_->shapes[k].body;
+    o.other = -1;
+    o.shape = k;
+    o.other_shape = -1;
+    o.point = c.point;
+    o.normal = c.normal;
+    o.depth = c.depth;
+  }
+  return n;
+}
+
+int ContactStage::segmentContacts(const ContactSettings& s, std::vector<Contact>& out, int n) {
+  if (!filter_ || !(s.self_collision || s.body_collision)) return n;
+  const int m = static_cast<int>(segment_shapes_.size());
+  for (int i = 0; i < m; ++i) {
+    const WorldShape& w = world_[segment_shapes_[i]];
+    const Vec3 e = w.halfExtent();
+    boxes_[i].lo = w.c - e;
+    boxes_[i].hi = w.c + e;
+  }
+  const std::vector<ContactShape>& sh = shapes_->shapes;
+  const int pairs = broad_.update(boxes_, m, [&](int i, int j) {
+    const int a = sh[segment_shapes_[i]].body, b = sh[segment_shapes_[j]].body;
+    return a != b && filter_->allowed(a, b, s.self_collision, s.body_collision);
+  });
+  for (int k = 0; k < pairs; ++k) {
+    const int ia = segment_shapes_[broad_.pairs()[k].first], ib = segment_shapes_[broad_.pairs()[k].second];
+    ContactGeometry c;
+    if (!shapeShapeContact(world_[ia], world_[ib], 0.0, c) || !(c.depth > 0.0)) continue;
+    Contact& o = out[n++];
+    o.body = sh[ia].body;
+    o.other = sh[ib].body;
+    o.shape = ia;
+    o.other_shape = ib;
+    o.point = c.point;
+    o.normal = c.normal;
+    o.depth = c.depth;
+  }
+  return n;
+}
+
+void ContactStage::forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out,
+                          int n, ExternalForces& fext) const {
+  for (int k = 0; k < n; ++k) {
+    Contact& c = out[k];
+    const int ra = placed_[c.shape].rbody;
+    const Vec3 pa = data.X0[ra].point(c.point);  // the contact point in A's (reduced) body
+    Vec3 v_rel = bodyPointVelocityWorld(data, ra, pa);
+    int rb = -1;
+    Vec3 pb = Vec3::Zero();
+    if (c.other_shape >= 0) {
+      rb = placed_[c.other_shape].rbody;
+      pb = data.X0[rb].point(c.point);
+      v_rel -= bodyPointVelocityWorld(data, rb, pb);
+    }
+    const double mu = c.other_shape >= 0 ? s.friction : g.friction;
+    const CompliantForce f = compliantContactForce(s.compliant, mu, c.depth, c.normal, v_rel);
+    c.point_body = r_->X_body[c.body].point(pa);
+    if (rb >= 0) c.other_point_body = r_->X_body[c.other].point(pb);
+    c.normal_force = f.normal;
+    c.friction = f.friction;
+    const Vec3 F = c.force();
+    fext[ra] += pointForceOnBody(data.X0[ra], pa, F);
+    if (rb >= 0) fext[rb] += pointForceOnBody(data.X0[rb], pb, -F);
+  }
+}
+
+void ContactStage::footLoads(const Ground& g) {
+  for (FootLoad& f : feet_) {
+    f.force.setZero();
+    f.cop.setZero();
+    f.contacts = 0;
+  }
+  for (FootLoad& f : feet_) {
+    double fn = 0.0;
+    for (int k = 0; k < recorded_count_; ++k) {
+      const Contact& c = recorded_[k];
+      if (c.other >= 0 || c.body != f.body) continue;
+      f.force += c.force();
+      f.cop += c.normal_force * c.point;
+      fn += c.normal_force;
+      ++f.contacts;
+    }
+    if (fn > 0.0) {
+      f.cop /= fn;
+    } else {  // unloaded: the foot's ground shape closest to the ground
+      double best = HUGE_VAL;
+      for (int k : ground_shapes_) {
+        if (shapes_->shapes[k].body != f.body) continue;
+        const ContactGeometry c = shapeGroundContact(world_[k], g);
+        if (-c.depth < best) {
+          best = -c.depth;
+          f.cop = c.point;
+        }
+      }
+    }
+    f.cop -= g.distance(f.cop) * g.normal;  // onto the ground plane
+  }
+}
+
+void ContactStage::apply(const Data& data, const Ground& ground, const ContactSettings& s, ExternalForces& fext,
+                         bool record) {
+  std::vector<Contact>& out = record ? recorded_ : scratch_;
+  placeShapes(data);
+  int n = 0;
+  if (ground.enabled) n = groundContacts(ground, out, n);
+  n = segmentContacts(s, out, n);
+  forces(data, ground, s, out, n, fext);
+  if (record) {
+    recorded_count_ = n;
+    footLoads(ground);
+  }
+}
+
+}  // namespace anthrodyn

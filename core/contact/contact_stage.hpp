@@ -1,0 +1,115 @@
+// The contact stage of one dynamics evaluation (docs/contact.md): collide -> compliant forces
+// -> external forces. The Simulator calls it with the kinematics (poses and velocities) of its
+// reduced model; the forces are added to the ExternalForces every forward-dynamics method,
+// the hybrid and the test-force paths take (body coordinates, about the body origin).
+//
+//   placeShapes     every shape in the world (its full-model body -> the reduced body carrying it)
+//   groundContacts  each ground shape against the ground half-space (exact, one contact per shape)
+//   segmentContacts sweep and prune over the segment shapes' boxes, the pair filter, then the
+//                   ellipsoid-ellipsoid narrow phase (one contact per pair)
+//   forces          Hunt-Crossley + smooth Coulomb per contact (compliant.hpp), equal and
+//                   opposite on the two bodies of a segment contact
+//
+// Buffers are sized once (constructor): at most one contact per ground shape plus at most
+// kPairsPerShape candidate pairs per segment shape; pairs beyond that are counted in
+// overflow() and get no force. No allocation in apply().
+#pragma once
+
+#include <vector>
+
+#include "core/contact/broad_phase.hpp"
+#include "core/contact/collision.hpp"
+#include "core/contact/contact_settings.hpp"
+#include "core/contact/ground.hpp"
+#include "core/contact/pair_filter.hpp"
+#include "core/contact/shapes.hpp"
+#include "core/multibody/data.hpp"
+#include "core/multibody/reduce.hpp"
+
+namespace anthrodyn {
+
+/// One contact (conventions: docs/conventions.md "Contact").
+struct Contact {
+  int body = -1;               ///< full-model body A the contact acts on
+  int other = -1;              ///< full-model body B pushing A, -1 = the ground
+  int shape = -1;              ///< A's shape (index into ContactShapes::shapes)
+  int other_shape = -1;        ///< B's shape, -1 = the ground
+  Vec3 point = Vec3::Zero();   ///< world [m], midway between the two deepest points
+  Vec3 point_body = Vec3::Zero();        ///< the same point in A's (full-model) body coordinates
+  Vec3 other_point_body = Vec3::Zero();  ///< ... and in B's (unused for the ground)
+  Vec3 normal = Vec3::UnitZ(); ///< unit, world, from B (the ground) into A
+  double depth = 0.0;          ///< penetration [m], > 0
+  double normal_force = 0.0;   ///< f_n [N] >= 0 along normal, on A
+  Vec3 friction = Vec3::Zero();  ///< f_t [N], world, on A, perpendicular to normal; B gets -(f_n n + f_t)
+  Vec3 force() const { return normal_force * normal + friction; }
+};
+
+/// The ground reaction of one foot: the sum of its ground contacts.
+struct FootLoad {
+  int body = -1;               ///< full-model foot body
+  Vec3 force = Vec3::Zero();   ///< total ground force on the foot [N], world
+  /// Centre of pressure [m], world: the f_n-weighted mean of the contact points, projected on
+  /// the ground plane; the foot's point closest to the ground when it carries no load.
+  Vec3 cop = Vec3::Zero();
+  int contacts = 0;            ///< ground contacts of the foot
+};
+
+class ContactStage {
+ public:
+  static constexpr int kPairsPerShape = 4;
+
+  ContactStage() = default;
+  /// For the reduced model r of `full`; shapes (checked) on full-model bodies; filter over the
+  /// same shapes. Allocates.
+  /// r, shapes and filter must outlive the stage; filter may be nullptr (no segment contacts).
+  ContactStage(const Model& full, const ReducedModel& r, const ContactShapes& shapes, const PairFilter* filter);
+
+  /// Is there anything to collide under these settings?
+  bool active(const Ground& g, const ContactSettings& s) const;
+
+  /// Contacts and their compliant forces at the state whose poses and velocities are in `data`
+  /// (forwardKinematics of the reduced model with v); adds the forces to fext (r.model.nbodies()).
+  /// record: keep the contacts and foot loads as the outputs (contacts(), footLoads()).
+  /// ground: checked (unit normal). No allocation.
+  void apply(const Data& data, const Ground& ground, const ContactSettings& s,
+             ExternalForces& fext, bool record);
+
+  /// The recorded contacts: the first contactCount() entries.
+  const std::vector<Contact>& contacts() const { return recorded_; }
+  int contactCount() const { return recorded_count_; }
+  const std::vector<FootLoad>& footLoads() const { return feet_; }
+  /// The most contacts one evaluation can hold.
+  int maxContacts() const { return static_cast<int>(scratch_.size()); }
+  /// Overlapping candidate pairs of the last evaluation that did not fit (no force).
+  long overflow() const { return broad_.overflow(); }
+  /// No contacts, no foot loads (a new state).
+  void clearRecord();
+
+ private:
+  struct Placed {
+    int rbody = -1;        ///< reduced body
+    Vec3 center;           ///< in the reduced body's coordinates
+    Mat3 axes;             ///< in the reduced body's coordinates
+  };
+  void placeShapes(const Data& data);
+  int groundContacts(const Ground& g, std::vector<Contact>& out, int n) const;
+  int segmentContacts(const ContactSettings& s, std::vector<Contact>& out, int n);
+  void forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, int n,
+              ExternalForces& fext) const;
+  void footLoads(const Ground& g);
+
+  const ReducedModel* r_ = nullptr;
+  const ContactShapes* shapes_ = nullptr;
+  const PairFilter* filter_ = nullptr;
+  std::vector<Placed> placed_;      ///< per shape
+  std::vector<WorldShape> world_;   ///< per shape, this evaluation
+  std::vector<int> ground_shapes_, segment_shapes_;
+  std::vector<Aabb> boxes_;         ///< per segment shape
+  SweepAndPrune broad_;
+  std::vector<Contact> scratch_, recorded_;
+  int recorded_count_ = 0;
+  std::vector<FootLoad> feet_;
+  std::vector<int> foot_of_body_;   ///< full nbodies: index into feet_, -1
+};
+
+}  // namespace anthrodyn
