@@ -175,13 +175,13 @@ int simulateScenario(const Args& args) {
   const std::string name = args.choice("--scenario", scenarioNames(), "");
   const long long humans = args.integer("--humans", 1, 1000, 1, false);
   const double duration = args.number("--duration", 0.0, 1e6, true, scenarioDuration(name), false);
-  const double dt = args.number("--dt", 0.0, 0.1, true, 0.001, false);
-  if (dt > duration) throw UsageError("--dt = " + args.get("--dt", "") + ": must be <= --duration");
   // O(N) methods only: a scene of up to 1000 humans.
   const Algorithm alg = algorithmFromName(args.choice("--algorithm", {"aba", "lagrange"}, "aba"));
   const long long every = args.integer("--every", 1, 1000000000LL, 1, false);
   const std::string csv = args.required("--csv");
   std::unique_ptr<Simulator> sim = makeScenario(name, static_cast<int>(humans), alg);
+  const double dt = args.number("--dt", 0.0, 0.1, true, sim->timeStep(), false);  // default: the scenario's
+  if (dt > duration) throw UsageError("--dt = " + args.get("--dt", "") + ": must be <= --duration");
   sim->setTimeStep(dt);
   if (args.has("--integrator")) sim->setIntegrator(integratorFromName(args.choice("--integrator", {"euler", "rk4"}, "rk4")));
   applyContactOptions(args, *sim);
@@ -213,7 +213,7 @@ int cmdSimulate(const std::vector<std::string>& argv) {
                        "  time, q:<coordinate> (nq), v:<dof> (nv), kinetic, potential, energy [J],\n"
                        "  h_ang_x..z [N m s] (about the world origin), h_lin_x..z [N s] (world frame).\n"
                        "With --scenario (controlled humans, core/sim/scenarios.hpp; default duration the scenario's\n"
-                       "own, dt 1 ms, RK4) the rows also carry tau:<dof>, the generalized forces of the step\n"
+                       "own, dt the scenario's: 1 ms, drop 0.25 ms; RK4) the rows also carry tau:<dof>, the generalized forces of the step\n"
                        "(controls, limits, holding torques of locked DOFs), and with the ground on, per foot <foot> (r_foot, l_foot;\n"
                        "h<k>/r_foot, ... for several humans) the columns <foot>:fx, <foot>:fy, <foot>:fz [N]\n"
                        "(total ground force on the foot, world) and <foot>:cop_x, <foot>:cop_y, <foot>:cop_z [m]\n"

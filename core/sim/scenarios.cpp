@@ -25,7 +25,7 @@ const Info kScenarios[] = {
     {"twist", "cat-like reorientation with zero angular momentum: the trunk circles its bend", 6.0},
     {"freefall", "gravity, no control: thrown upwards with a spin", 1.2},
     {"free", "no gravity, no control: a gentle spin with limb motion", 5.0},
-    {"drop", "on the ground: a relaxed human falls from 1 m, lands and comes to rest", 2.5},
+    {"drop", "on the ground: a relaxed human falls from 1 m, lands and comes to rest", 3.0},
     {"stand", "on the ground: quiet standing, joint angles held; the ground carries the weight", 2.0},
     {"topple", "on the ground: a standing body leaning forward goes limp, falls over and comes to rest", 3.0},
 };
@@ -145,7 +145,9 @@ std::unique_ptr<Simulator> makeScenario(const std::string& name, int humans, Alg
   auto sim = std::make_unique<Simulator>(std::move(model));
   Simulator& s = *sim;
   const Model& m = s.model();
-  s.setTimeStep(1e-3);
+  // drop lands at 4.4 m/s: the Hunt-Crossley damping of a foot's spheres (k d^p 3/2 c per m/s
+  // on a ~1 kg foot) needs a shorter step than 1 ms to stay stable (docs/contact.md).
+  s.setTimeStep(name == "drop" ? 2.5e-4 : 1e-3);
   s.setIntegrator(IntegratorType::RK4);
   s.setAccelerationSolver(AccelerationSolver::Hybrid);
   VecX q = m.neutral(), v = VecX::Zero(m.nv);

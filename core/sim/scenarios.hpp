@@ -45,8 +45,8 @@ std::string scenarioDescription(const std::string& name);
 double scenarioDuration(const std::string& name);
 
 /// Builds the scenario. humans in [1, kMaxSceneHumans]; throws std::invalid_argument
-/// for an unknown name (the message lists the valid ones) or a bad count. Time step 1 ms,
-/// RK4, hybrid acceleration solver.
+/// for an unknown name (the message lists the valid ones) or a bad count. Time step 1 ms
+/// (drop: 0.25 ms), RK4, hybrid acceleration solver.
 std::unique_ptr<Simulator> makeScenario(const std::string& name, int humans = 1, Algorithm alg = Algorithm::ABA);
 
 }  // namespace anthrodyn
