@@ -151,6 +151,9 @@ export class Simulation {
   setTimeStep(dt: number): void;
   timeStep(): number;
   setGravity(g: Vec3Like): void;
+  /** The ground half-space on/off (a new scene has it on; the weightless presets off). */
+  setGroundEnabled(on: boolean): void;
+  groundEnabled(): boolean;
   setLimitsEnabled(on: boolean): void;
   limitsEnabled(): boolean;
   /** Time constant [s] of the velocity and angle tracking laws, (0, 10]; default 0.05. */

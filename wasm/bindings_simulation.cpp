@@ -166,6 +166,16 @@ class WasmSimulation {
   void setTimeStep(const val& dt) { guarded([&] { sim().setTimeStep(checkedNumber(dt, "dt")); }); }
   double timeStep() const { return sim().timeStep(); }
   void setGravity(const val& g) { guarded([&] { sim().setGravity(checkedVec3(g, "gravity")); }); }
+  /// The ground half-space on or off (core/contact/ground.hpp; a new scene has it on, the
+  /// weightless presets off); its other settings stay.
+  void setGroundEnabled(bool on) {
+    guarded([&] {
+      Ground g = sim().ground();
+      g.enabled = on;
+      sim().setGround(g);
+    });
+  }
+  bool groundEnabled() const { return sim().ground().enabled; }
   void setLimitsEnabled(bool on) { guarded([&] { sim().setLimitsEnabled(on); }); }
   bool limitsEnabled() const { return sim().limitsEnabled(); }
   /// Time constant [s] of the velocity/angle tracking laws, (0, 10].
@@ -417,6 +427,8 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("setTimeStep", &WasmSimulation::setTimeStep)
       .function("timeStep", &WasmSimulation::timeStep)
       .function("setGravity", &WasmSimulation::setGravity)
+      .function("setGroundEnabled", &WasmSimulation::setGroundEnabled)
+      .function("groundEnabled", &WasmSimulation::groundEnabled)
       .function("setLimitsEnabled", &WasmSimulation::setLimitsEnabled)
       .function("limitsEnabled", &WasmSimulation::limitsEnabled)
       .function("setTrackingTimeConstant", &WasmSimulation::setTrackingTimeConstant)

@@ -72,6 +72,9 @@ test('frame views are re-taken after memory growth; 100 humans give 3900 DOF', (
 
 test('free fall: the centre of mass falls g t^2 / 2 and energy is conserved', () => {
   const s = new M.Simulation();
+  assert.equal(s.groundEnabled(), true); // a new scene stands on the ground ...
+  s.setGroundEnabled(false); // ... which would stop the fall
+  assert.equal(s.groundEnabled(), false);
   const L = s.frameLayout();
   let f = s.frameView();
   s.frame();
@@ -83,6 +86,18 @@ test('free fall: the centre of mass falls g t^2 / 2 and energy is conserved', ()
   const t = f[L.time];
   assert.ok(Math.abs(f[L.com + 2] - (z0 - 0.5 * 9.81 * t * t)) < 1e-6, `com z ${f[L.com + 2]}`);
   assert.ok(Math.abs(f[L.energy] - e0) < 1e-6 * Math.abs(e0) + 1e-6);
+  s.delete();
+});
+
+test('ground: a limp human collapses onto the floor, not through it', () => {
+  const s = new M.Simulation();
+  const L = s.frameLayout();
+  s.frame();
+  const z0 = s.frameView()[L.com + 2];
+  s.step(1000); // 1 s: without the ground the CoM would be 4.9 m lower
+  s.frame();
+  const z = s.frameView()[L.com + 2];
+  assert.ok(z > 0.05 && z <= z0 + 1e-9, `com z ${z} (start ${z0})`);
   s.delete();
 });
 
