@@ -15,9 +15,7 @@ target_compile_definitions(anthrodyn_test_util PRIVATE
   ANTHRODYN_CLI="$<TARGET_FILE:anthrodyn>")
 target_link_libraries(anthrodyn_test_util PRIVATE GTest::gtest)
 if(ANTHRODYN_PCH)
-  target_precompile_headers(anthrodyn_test_util PRIVATE
-    <gtest/gtest.h> <cmath> <algorithm> <random> <sstream> <string> <vector>
-    ${CMAKE_CURRENT_SOURCE_DIR}/util.hpp)
+  target_precompile_headers(anthrodyn_test_util PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pch.hpp)
 endif()
 foreach(src ${ANTHRODYN_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
