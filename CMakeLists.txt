@@ -11,7 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(ANTHRODYN_NATIVE_ARCH "Compile native code for x86-64-v3 (AVX2, FMA)" ON)
+option(ANTHRODYN_NATIVE_ARCH "Compile native code for x86-64-v3 (AVX2, FMA) where the compiler targets x86-64 and this machine runs such code (checked at configure time); OFF: portable code" ON)
 option(ANTHRODYN_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ANTHRODYN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 option(ANTHRODYN_BUILD_TESTS "Build GoogleTest tests" ON)
@@ -22,6 +22,47 @@ if(EMSCRIPTEN)
   set(ANTHRODYN_BUILD_BENCH OFF)
   set(ANTHRODYN_NATIVE_ARCH OFF)
 endif()
+
+# -march=x86-64-v3 (AVX, AVX2, FMA, BMI1/2, ...) only where it can run: the compiler must
+# target x86-64 (an aarch64 compiler rejects the flag) and the machine that configures must
+# execute such code (an x86-64 CPU without AVX2 dies of SIGILL). Checked by compiling and
+# running a program with the flag; anything else -- another architecture, an older CPU,
+# a cross build, a compiler without the flag -- builds portable code. The normal variable
+# set here shadows the cache option for the rest of the configuration (core/CMakeLists.txt
+# adds the flag when it is ON); ANTHRODYN_NATIVE_ARCH_ACTIVE records the outcome in the
+# cache for scripts (scripts/bench.sh compiles its harness with the same flags).
+if(ANTHRODYN_NATIVE_ARCH)
+  if(CMAKE_CROSSCOMPILING OR NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set(_anthrodyn_v3_runs OFF)
+  else()
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+    # Runs AVX2 + FMA instructions; the compiler may use VEX encodings anywhere in main, so a
+    # CPU without them fails the check by SIGILL as well as by the cpuid test.
+    check_cxx_source_runs([=[
+#if !defined(__x86_64__) || !defined(__AVX2__) || !defined(__FMA__)
+#error "not compiling for x86-64-v3"
+#endif
+#include <immintrin.h>
+int main(int argc, char**) {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma") || !__builtin_cpu_supports("bmi2")) return 1;
+  const __m256d x = _mm256_set1_pd(static_cast<double>(argc));
+  const __m256d y = _mm256_fmadd_pd(x, x, x);  // 1 * 1 + 1
+  return _mm256_cvtsd_f64(y) == 2.0 ? 0 : 1;
+}
+]=] ANTHRODYN_CPU_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+    set(_anthrodyn_v3_runs ${ANTHRODYN_CPU_RUNS_X86_64_V3})
+  endif()
+  if(NOT _anthrodyn_v3_runs)
+    message(STATUS "anthrodyn: -march=x86-64-v3 not used (the compiler does not target x86-64, or this "
+                   "machine cannot run AVX2/FMA code, or a cross build): portable code")
+    set(ANTHRODYN_NATIVE_ARCH OFF)
+  else()
+    message(STATUS "anthrodyn: -march=x86-64-v3 (AVX2, FMA): this machine runs it")
+  endif()
+endif()
+set(ANTHRODYN_NATIVE_ARCH_ACTIVE ${ANTHRODYN_NATIVE_ARCH} CACHE INTERNAL "-march=x86-64-v3 in use (set by the configure check)")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

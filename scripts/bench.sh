@@ -50,9 +50,10 @@ if [ ! -f $NATIVE_BUILD/CMakeCache.txt ]; then
 fi
 cmake --build $NATIVE_BUILD -j"$JOBS" --target anthrodyn_core
 # Flags the project gives native code (top-level CMakeLists.txt: -O3 -DNDEBUG, and
-# -march=x86-64-v3 when ANTHRODYN_NATIVE_ARCH) for the binaries compiled here directly.
+# -march=x86-64-v3 when the configure check turned it on) for the binaries compiled here directly.
 NATIVE_FLAGS=(-std=c++17 -O3 -DNDEBUG)
-if grep -q '^ANTHRODYN_NATIVE_ARCH:BOOL=ON' $NATIVE_BUILD/CMakeCache.txt; then NATIVE_FLAGS+=(-march=x86-64-v3); fi
+# (ANTHRODYN_NATIVE_ARCH_ACTIVE: the outcome of the configure-time check, CMakeLists.txt)
+if grep -q '^ANTHRODYN_NATIVE_ARCH_ACTIVE:INTERNAL=ON' $NATIVE_BUILD/CMakeCache.txt; then NATIVE_FLAGS+=(-march=x86-64-v3); fi
 NATIVE_LIBS=()
 if ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1 && grep -q '^TINYXML2_LIBRARY:FILEPATH=/' $NATIVE_BUILD/CMakeCache.txt; then
   NATIVE_LIBS+=(-ltinyxml2)
