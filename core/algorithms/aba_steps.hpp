@@ -1,12 +1,12 @@
-// Fixed-size per-joint kernels shared by the articulated-body recursions (aba.cpp and
-// hybrid.cpp): the projection of a joint's DOFs out of the articulated inertia (RBDA
-// Table 7.1, pass 2) and the acceleration step (pass 3), with the joint's DOF count N
-// known at compile time. Internal header: not part of the public API.
+// The per-body steps of the articulated-body recursions, shared by aba.cpp and hybrid.cpp:
+// RBDA Table 7.1 with every body's quantities in its tree-aligned frame (the tree root's axes,
+// the body's origin; aba.hpp says why). Per-body state lives in Data::scratch
+// (ArticulatedBody), one group of trees at a time. Internal header: not part of the public API.
 #pragma once
 
-#include <cmath>
+#include <algorithm>
 
-#include "core/algorithms/kinematics.hpp"
+#include "core/algorithms/aba_kernels.hpp"
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
 #include "core/multibody/joint.hpp"
@@ -14,76 +14,300 @@
 
 namespace anthrodyn::detail {
 
-template <int N>
-using Mat6N = Eigen::Matrix<double, 6, N>;
-template <int N>
-using MatNN = Eigen::Matrix<double, N, N>;
-template <int N>
-using VecN = Eigen::Matrix<double, N, 1>;
+using kernels::Mat6N;
+using kernels::MatNN;
+using kernels::VecN;
 
-/// Pass 1 for body i (RBDA Table 7.1), the same in ABA and hybrid dynamics: the shared
-/// body step (bodyVelocityStep: Xup, S, X0, v_i, c_i), then IA_i = I_i and
-/// pA_i = v_i x* I_i v_i - f_ext,i.
-inline void velocityStep(const Model& model, Data& data, int i, const VecX& q, const VecX& v,
-                         const ExternalForces* fext) {
-  bodyVelocityStep(model, data, i, q, v);
-  const Inertia& I = model.inertia[i];
-  data.IA[i] = I.matrix();
-  data.pA[i] = crossForce(data.v[i], I.apply(data.v[i]));  // pA_i = v x* I v - f_ext
-  if (fext) data.pA[i] -= (*fext)[i];
+/// A motion or force vector in coordinates with axes R (columns, in the root's axes),
+/// re-expressed in the root's axes about the same point: [R m_ang; R m_lin].
+EIGEN_ALWAYS_INLINE Vec6 rotated(const Mat3& R, const Vec6& m) { return spatial(R * m.head<3>(), R * m.tail<3>()); }
+
+/// A motion vector about a point moved by d (same axes): [w; v + w x d] (RBDA eq. 2.24, E = 1).
+EIGEN_ALWAYS_INLINE Motion shiftedMotion(const Motion& m, const Vec3& d) {
+  const Vec3 w = m.head<3>();
+  return spatial(w, m.tail<3>() + w.cross(d));
 }
 
-/// Joints whose motion subspace has a zero linear part, S = [s; 0] (child coordinates):
-/// revolute, universal, Euler and spherical. Their products with S touch only the
-/// angular half: U = IA S = IA(:, 0:3) s, S^T f = s^T n, S qdd = [s qdd; 0] -- half the
-/// flops of the dense 6 x N products.
-inline bool angularSubspace(JointType t) {
-  return t == JointType::Revolute || t == JointType::Universal || t == JointType::Euler ||
-         t == JointType::Spherical;
+/// a x b on 3-vectors, plain scalar code (Eigen's SSE cross product spends more on shuffles
+/// than on the six products, callgrind).
+EIGEN_ALWAYS_INLINE Vec3 cross(const Vec3& a, const Vec3& b) {
+  return Vec3(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+}
+/// M v for a column-major 3 x 3 M, plain scalar code.
+EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
+  const double* m = M.data();
+  return Vec3(m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+              m[2] * v[0] + m[5] * v[1] + m[8] * v[2]);
+}
+
+/// IA = the rigid-body inertia I (body coordinates, about the body origin) in the body's
+/// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
+/// [Ibar'  [h']x; [h']x^T  m 1] with Ibar' = R Ibar R^T, h' = R h. Also returns Ibar', h'.
+inline void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
+  // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
+  const Mat3 R = Rm;
+  const Mat3 Ibar = I.Ibar;
+  const double m = I.m;
+  h = mul(R, I.h);
+  Mat3 T;  // R Ibar
+  for (int j = 0; j < 3; ++j) T.col(j) = mul(R, Ibar.col(j));
+  double x[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int k = j; k < 3; ++k)  // T R^T, symmetric: upper triangle, mirrored
+      x[j][k] = x[k][j] = T(j, 0) * R(k, 0) + T(j, 1) * R(k, 1) + T(j, 2) * R(k, 2);
+  double* a = IA.data();
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) Ib(j, k) = a[6 * k + j] = x[j][k];
+  const double hx = h.x(), hy = h.y(), hz = h.z();
+  // [h]x (rows 0..2, columns 3..5) and its transpose (rows 3..5, columns 0..2)
+  a[18] = 0.0, a[19] = hz, a[20] = -hy;
+  a[24] = -hz, a[25] = 0.0, a[26] = hx;
+  a[30] = hy, a[31] = -hx, a[32] = 0.0;
+  a[3] = 0.0, a[4] = -hz, a[5] = hy;
+  a[9] = hz, a[10] = 0.0, a[11] = -hx;
+  a[15] = -hy, a[16] = hx, a[17] = 0.0;
+  a[21] = m, a[22] = 0.0, a[23] = 0.0;
+  a[27] = 0.0, a[28] = m, a[29] = 0.0;
+  a[33] = 0.0, a[34] = 0.0, a[35] = m;
+}
+
+/// Pass 1 for body i (RBDA Table 7.1, first loop) in its tree-aligned frame; B is its scratch
+/// entry, P its parent's (nullptr for a tree root), code its Data::joint_code. Fills B.R, B.d
+/// (pose), B.S (6 x nv), B.n, B.angular, B.ball, B.v = v_p (moved to this origin) + S qd,
+/// B.c = c_J + v x vJ, B.IA = I_i and B.pA = v x* I v - f_ext. A root's frame is its own body
+/// frame (R = 1; S, v, c as the joint gives them), and B.a = the gravity offset a0 in it
+/// (pass 3 starts from it).
+///   Revolute, universal, Euler joints: the axes come out of the rotation chain that gives
+///   the pose (Joint::rotateAxes), S_k = [s_k; 0], c_J = sum_{k<l} qd_k qd_l s_k x s_l.
+///   Other joints: Joint::calc in body coordinates, rotated to the root's axes.
+inline void velocityStep(const Model& model, const ArticulatedJointCode& code, ArticulatedBody& B,
+                         const ArticulatedBody* P, int i, const VecX& q, const VecX& v, const ExternalForces* fext,
+                         const Motion& a0) {
+  const Joint& J = model.joints[i];
+  const Transform& Xt = model.Xtree[i];
+  const Inertia& I = model.inertia[i];
+  const double* qi = q.data() + model.idx_q[i];
+  const double* qdi = v.data() + model.idx_v[i];
+  const int n = J.nv;
+  B.n = n;
+  B.angular = code.rotational || J.type == JointType::Spherical;
+  B.ball = B.angular && n == 3;
+  if (P && code.rotational) {
+    if (code.tree_rotation)
+      B.R.noalias() = P->R * Xt.E.transpose();  // the joint frame's axes, rotated below
+    else
+      B.R = P->R;
+    B.d = mul(P->R, Xt.r);
+    Vec3 s[3];
+    J.rotateAxes(qi, B.R, s, code.axis);
+    Vec3 w = qdi[0] * s[0], cw = Vec3::Zero();  // vJ = [w; 0]
+    for (int k = 1; k < n; ++k) w += qdi[k] * s[k];
+    for (int k = 0; k + 1 < n; ++k)
+      for (int l = k + 1; l < n; ++l) cw += (qdi[k] * qdi[l]) * cross(s[k], s[l]);
+    for (int k = 0; k < n; ++k) {
+      double* Sk = B.S + 6 * k;
+      Sk[0] = s[k].x();
+      Sk[1] = s[k].y();
+      Sk[2] = s[k].z();
+      Sk[3] = Sk[4] = Sk[5] = 0.0;
+    }
+    const Vec3 wp = P->v.head<3>();
+    const Vec3 vl = P->v.tail<3>() + cross(wp, B.d);  // the parent's velocity at this origin
+    const Vec3 wi = wp + w;
+    B.v.head<3>() = wi;
+    B.v.tail<3>() = vl;
+    B.c.head<3>() = cw + cross(wp, w);  // c = c_J + v_p x vJ
+    B.c.tail<3>() = cross(vl, w);
+    Mat3 Ib;
+    Vec3 h;
+    inertiaToAligned(I, B.R, B.IA, Ib, h);
+    const Vec3 nI = mul(Ib, wi) + cross(h, vl), fI = I.m * vl - cross(h, wi);  // I v
+    B.pA.head<3>() = cross(wi, nI) + cross(vl, fI);                             // v x* I v
+    B.pA.tail<3>() = cross(wi, fI);
+    if (fext) B.pA -= rotated(B.R, (*fext)[i]);
+    return;
+  }
+  Transform Xj;
+  MatS S;
+  Motion cJ, vJ;
+  J.calc(qi, qdi, Xj, S, cJ, vJ);
+  if (!P) {  // a root: its own body frame
+    B.R.setIdentity();
+    B.d.setZero();
+    std::copy(S.data(), S.data() + 6 * n, B.S);
+    B.v = vJ;
+    B.c = cJ;  // + v x vJ = vJ x vJ = 0
+    const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
+    B.a = Xup.apply(a0);  // world -> root body
+    B.IA = I.matrix();
+  } else {
+    // Xup = Xj Xtree = (E, r): body axes in the parent E^T, body origin r in parent coordinates.
+    const Mat3 E = code.tree_rotation ? Mat3(Xj.E * Xt.E) : Xj.E;
+    const Vec3 r = code.tree_rotation ? Vec3(Xt.r + Xt.E.transpose() * Xj.r) : Vec3(Xt.r + Xj.r);
+    B.d = P->R * r;
+    B.R = P->R * E.transpose();
+    for (int k = 0; k < n; ++k) Eigen::Map<Motion>(B.S + 6 * k) = rotated(B.R, S.col(k));
+    const Motion vJR = rotated(B.R, vJ);
+    const Motion vp = shiftedMotion(P->v, B.d);
+    B.v = vp + vJR;
+    B.c = rotated(B.R, cJ) + crossMotion(vp, vJR);
+    Mat3 Ib;
+    Vec3 h;
+    inertiaToAligned(I, B.R, B.IA, Ib, h);
+  }
+  B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v - f_ext
+  if (fext) B.pA -= P ? rotated(B.R, (*fext)[i]) : (*fext)[i];
 }
 
 /// D^-1 of the symmetric positive-definite joint-space inertia D = S^T IA S: Eigen's
 /// closed-form cofactor inverse up to 4 x 4; Cholesky (spatial/cholesky.hpp) beyond --
 /// Eigen's fixed 5x5/6x6 inverse goes through partial-pivot LU, ~4x the work.
-template <int N, class Out>
-void invertD(const MatNN<N>& D, Out& Dinv) {
+template <int N>
+EIGEN_ALWAYS_INLINE void invertD(const double* D, double* Dinv) {
   if constexpr (N <= 4) {
-    Dinv = D.inverse();
+    Eigen::Map<MatNN<N>> out(Dinv);
+    out = Eigen::Map<const MatNN<N>>(D).inverse();
   } else {
-    spdInverse<N>(D.data(), Dinv.data());
+    spdInverse<N>(D, Dinv);
   }
 }
 
-/// U = IA S and D = S^T U (RBDA Table 7.1), using the zero linear part of S when
-/// `angular` (angularSubspace).
-template <int N, class SType>
-EIGEN_ALWAYS_INLINE void projectInertia(const Mat6& IA, const SType& S, bool angular, Eigen::Map<Mat6N<N>>& U,
-                                        MatNN<N>& D) {
-  if (angular) {
-    U.noalias() = IA.leftCols<3>() * S.template topRows<3>();
-    D.noalias() = S.template topRows<3>().transpose() * U.template topRows<3>();
-  } else {
-    U.noalias() = IA * S;
-    D.noalias() = S.transpose() * U;
-  }
+/// Pass 2 for body B (RBDA Table 7.1, second loop) with N DOFs projected out (the first N
+/// columns of B.S) and generalized forces tauF: U = IA S, D = S^T U, u = tau - S^T pA; then,
+/// unless B is a root, Ia = IA - U D^-1 U^T and pa = pA + Ia c + U D^-1 u go to the parent,
+/// IA_p += X^T Ia X and pA_p += X^T pa with X the translation between the two origins
+/// (kernels::shiftToParent; the axes are the same, so no rotation).
+template <int N, bool Angular>
+EIGEN_ALWAYS_INLINE void backwardStepImpl(ArticulatedBody& B, ArticulatedBody* P, const double* tauF) {
+  double D[N * N];
+  kernels::projectInertia<N, Angular>(B.IA.data(), B.S, B.U, D);
+  invertD<N>(D, B.Dinv);
+  const Eigen::Map<const Mat6N<N>> S(B.S);
+  Eigen::Map<VecN<N>> u(B.u);
+  u = Eigen::Map<const VecN<N>>(tauF);
+  if constexpr (Angular)
+    u.noalias() -= S.template topRows<3>().transpose() * B.pA.head<3>();
+  else
+    u.noalias() -= S.transpose() * B.pA;
+  if (!P) return;
+  alignas(16) double Ia[36], pa[6];
+  kernels::articulatedInertia<N>(B.IA.data(), B.pA.data(), B.U, B.Dinv, B.u, B.c.data(), Ia, pa);
+  kernels::shiftToParent(Ia, pa, B.d, P->IA.data(), P->pA.data());
+}
+template <int N>
+EIGEN_ALWAYS_INLINE void backwardStep(ArticulatedBody& B, ArticulatedBody* P, const double* tauF) {
+  if (B.angular)
+    backwardStepImpl<N, true>(B, P, tauF);
+  else
+    backwardStepImpl<N, false>(B, P, tauF);
 }
 
-/// u -= S^T f.
-template <int N, class SType, class UType>
-EIGEN_ALWAYS_INLINE void subtractProjectedForce(const SType& S, bool angular, const Force& f, UType& u) {
-  if (angular)
-    u.noalias() -= S.template topRows<3>().transpose() * f.head<3>();
-  else
-    u.noalias() -= S.transpose() * f;
+/// Inverse of a symmetric positive-definite 3 x 3 matrix by cofactors.
+EIGEN_ALWAYS_INLINE Mat3 symmetricInverse3(const Mat3& A) {
+  const double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
+  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
+  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
+  const double id = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
+  Mat3 R;
+  R << id * c00, id * c01, id * c02, id * c01, id * c11, id * c12, id * c02, id * c12, id * c22;
+  return R;
 }
 
-/// a += S qdd.
-template <int N, class SType>
-EIGEN_ALWAYS_INLINE void addSubspaceMotion(const SType& S, bool angular, const VecN<N>& qdd, Motion& a) {
-  if (angular)
-    a.head<3>().noalias() += S.template topRows<3>() * qdd;
+/// Pass 2 for a joint whose S = [s; 0] spans every rotation (B.ball: an Euler or spherical
+/// joint with all three DOFs free, s 3 x 3 invertible). The projection of Table 7.1 has a
+/// closed form here: with IA = [A B; B^T C] about the body origin, D = s^T A s and
+///     U D^-1 U^T = [A s; B^T s] (s^T A s)^-1 [s^T A  s^T B] = [A  B; B^T  B^T A^-1 B],
+/// so Ia = IA - U D^-1 U^T = [0 0; 0 L], L = C - B^T W, W = A^-1 B: a ball joint passes no
+/// moment on to its parent, only force. With u = tau - s^T n (pA = [n; f]) and
+/// t = s^-T u = s^-T tau - n, U D^-1 u = [t; W^T t], so pa = pA + Ia c + U D^-1 u =
+/// [s^-T tau; f + L c_lin + W^T t]. Keeps A^-1 (in Dinv), W and s^-1 (in U) and t (in u) for
+/// pass 3 (ballForwardStep).
+EIGEN_ALWAYS_INLINE void ballBackwardStep(ArticulatedBody& B, ArticulatedBody* P, const double* tau) {
+  const Mat3 Ainv = symmetricInverse3(B.IA.topLeftCorner<3, 3>());
+  const Mat3 W = Ainv * B.IA.topRightCorner<3, 3>();
+  // s^-1 by cofactors: rows (s1 x s2, s2 x s0, s0 x s1) / det s.
+  const Eigen::Map<const Vec3> s0(B.S), s1(B.S + 6), s2(B.S + 12);
+  const Vec3 c0 = s1.cross(s2), c1 = s2.cross(s0), c2 = s0.cross(s1);
+  const double idet = 1.0 / s0.dot(c0);
+  Mat3 sinv;
+  sinv.row(0) = idet * c0;
+  sinv.row(1) = idet * c1;
+  sinv.row(2) = idet * c2;
+  const Vec3 tq = sinv.transpose() * Eigen::Map<const Vec3>(tau);  // s^-T tau
+  const Vec3 t = tq - B.pA.head<3>();
+  Eigen::Map<Mat3>(B.Dinv) = Ainv;
+  Eigen::Map<Mat3>(B.U) = W;
+  Eigen::Map<Mat3>(B.U + 9) = sinv;
+  Eigen::Map<Vec3>(B.u) = t;
+  if (!P) return;
+  Mat3 L = B.IA.bottomRightCorner<3, 3>();
+  L.noalias() -= B.IA.bottomLeftCorner<3, 3>() * W;  // C - B^T W
+  Vec3 fa = B.pA.tail<3>();
+  fa.noalias() += L * B.c.tail<3>();
+  fa.noalias() += W.transpose() * t;
+  kernels::shiftLinearToParent(L, tq, fa, B.d, P->IA.data(), P->pA.data());
+}
+
+/// Pass 3 for a ball joint (ballBackwardStep): the angular acceleration follows from the
+/// moment balance of the subtree, A wdot + B a'_lin = t (RBDA Table 7.1 pass 3 written out:
+/// D^-1 (u - U^T a') = s^-1 (A^-1 (t - B a'_lin) - a'_ang)), so
+///     wdot = A^-1 t - W a'_lin,  qdd = s^-1 (wdot - a'_ang),  a = [wdot; a'_lin].
+EIGEN_ALWAYS_INLINE void ballForwardStep(ArticulatedBody& B, double* qdd) {
+  const Eigen::Map<const Mat3> Ainv(B.Dinv), W(B.U), sinv(B.U + 9);
+  Vec3 wdot = Ainv * Eigen::Map<const Vec3>(B.u);
+  wdot.noalias() -= W * B.a.tail<3>();
+  Eigen::Map<Vec3> out(qdd);
+  out.noalias() = sinv * (wdot - B.a.head<3>());
+  B.a.head<3>() = wdot;
+}
+
+/// Pass 2 for a body whose joint projects nothing out (a weld, or every DOF prescribed in
+/// hybrid dynamics): its whole articulated inertia rides on the parent, IA_p += X^T IA X,
+/// pA_p += X^T (pA + IA c).
+EIGEN_ALWAYS_INLINE void rigidToParent(const ArticulatedBody& B, ArticulatedBody& P) {
+  Force pa = B.pA;
+  pa.noalias() += B.IA * B.c;
+  kernels::shiftToParent(B.IA.data(), pa.data(), B.d, P.IA.data(), P.pA.data());
+}
+
+/// Pass 2 for a free root (S = 1 in its own frame): U = D = IA, u = tau - pA; keeps the
+/// Cholesky factor of IA in B.Dinv for pass 3, which needs only IA^-1 u. Nothing to pass on.
+EIGEN_ALWAYS_INLINE void backwardStepFreeRoot(ArticulatedBody& B, const double* tau) {
+  Eigen::Map<Vec6> u(B.u);
+  u = Eigen::Map<const Vec6>(tau) - B.pA;
+  Eigen::Map<Mat6> L(B.Dinv);
+  L = B.IA;
+  choleskyFactor<6>(B.Dinv);
+}
+
+/// a' = X a_p + c for body B (a root: a0 in its frame, set by pass 1, + c).
+EIGEN_ALWAYS_INLINE void startAcceleration(ArticulatedBody& B, const ArticulatedBody* P) {
+  B.a = (P ? shiftedMotion(P->a, B.d) : B.a) + B.c;
+}
+
+/// Pass 3 for body B (RBDA Table 7.1, third loop) with N DOFs: from a' = X a_p + c (B.a on
+/// entry), qdd = D^-1 (u - U^T a') into qddF, and B.a = a' + S qdd.
+template <int N>
+EIGEN_ALWAYS_INLINE void forwardStep(ArticulatedBody& B, double* qddF) {
+  const Eigen::Map<const Mat6N<N>> S(B.S), U(B.U);
+  VecN<N> r = Eigen::Map<const VecN<N>>(B.u);
+  r.noalias() -= U.transpose() * B.a;
+  const VecN<N> qdd = Eigen::Map<const MatNN<N>>(B.Dinv) * r;
+  Eigen::Map<VecN<N>> out(qddF);
+  out = qdd;
+  if (B.angular)
+    B.a.head<3>().noalias() += S.template topRows<3>() * qdd;
   else
-    a.noalias() += S * qdd;
+    B.a.noalias() += S * qdd;
+}
+
+/// Pass 3 for a free root: qdd = IA^-1 (u - IA a') = IA^-1 u - a', a = a' + qdd = IA^-1 u.
+EIGEN_ALWAYS_INLINE void forwardStepFreeRoot(ArticulatedBody& B, double* qdd) {
+  Vec6 x = Eigen::Map<const Vec6>(B.u);
+  choleskySolve<6>(B.Dinv, x.data());
+  Eigen::Map<Vec6> out(qdd);
+  out = x - B.a;
+  B.a = x;
 }
 
 }  // namespace anthrodyn::detail

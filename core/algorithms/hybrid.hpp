@@ -19,13 +19,10 @@
 
 namespace anthrodyn {
 
-/// Workspace for hybridDynamics, sized once from a Model.
+/// Workspace for hybridDynamics, sized once from a Model: its outputs. (The per-body work
+/// is in Data::scratch, one group of trees at a time, as for aba.)
 struct HybridWorkspace {
   explicit HybridWorkspace(const Model& model);
-  std::vector<MatS> SF;     ///< nbodies: force-DOF columns of S (6 x nF_i)
-  std::vector<Motion> cP;   ///< nbodies: c_i + S_P qdd_P (prescribed part folded into the bias)
-  std::vector<int> nF;      ///< nbodies: number of force DOFs of joint i
-  std::vector<int> colF;    ///< nv: for joint i's k-th force DOF, its column (indexed idx_v[i] + k)
   VecX qdd;  ///< nv: all accelerations (prescribed ones = the desired values)
   VecX tau;  ///< nv: all generalized forces (force DOFs = the given ones, prescribed = required)
 };
@@ -33,8 +30,8 @@ struct HybridWorkspace {
 /// Hybrid dynamics. prescribed[k] != 0 marks DOF k as known-acceleration with value
 /// qdd_des[k]; the other DOFs get force tau[k] (the entries of tau at prescribed DOFs
 /// and of qdd_des at force DOFs are ignored). q: nq, v: nv, tau/qdd_des/prescribed: nv,
-/// fext: nbodies (body coordinates) or nullptr. Uses data's kinematics and ABA fields
-/// (Xup, S, c, v, IA, pA, U, Dinv, u, a_g) as scratch. Fills ws.qdd and ws.tau.
+/// fext: nbodies (body coordinates) or nullptr. Fills ws.qdd and ws.tau; of Data it uses
+/// only data.scratch (aba.hpp: the same recursion in each tree's reference frame).
 /// No allocation. Sizes are the caller's responsibility (checked by the Simulator).
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,

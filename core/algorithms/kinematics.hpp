@@ -5,12 +5,14 @@
 
 namespace anthrodyn {
 
-/// Joint-local quantities of body i: Xj, S, vJ, c_J (into data.c), Xup. Used by every
-/// recursive algorithm's forward pass. v may be nullptr (zero velocity).
+/// Joint-local quantities of body i: Xj, S, vJ, c_J (into data.c), Xup. Used by the forward
+/// pass of the body-frame recursions (forward kinematics, RNEA, CRBA, the Lagrange assembly;
+/// aba and hybrid dynamics work in each tree's reference frame, aba_steps.hpp). v may be
+/// nullptr (zero velocity).
 void jointKinematics(const Model& model, Data& data, int i, const VecX& q, const double* v);
 
-/// The first (root-to-leaves) pass of every recursive algorithm for body i -- RNEA, ABA,
-/// hybrid dynamics, Lagrange assembly, forward kinematics (RBDA Table 5.1 / 7.1):
+/// The first (root-to-leaves) pass of the body-frame recursions for body i -- RNEA, the
+/// Lagrange assembly, forward kinematics (RBDA Table 5.1):
 ///   joint kinematics (Xj, Xup, S, vJ = S qd, c_J), X0_i = Xup_i X0_p,
 ///   v_i = Xup_i v_p + vJ_i,  c_i = c_J + v_i x vJ_i  (into data.c).
 /// The parent's X0 and v must be current. q: nq, v: nv.

@@ -18,19 +18,8 @@ Data::Data(const Model& model)
       tau(VecX::Zero(model.nv)),
       Ic(model.nbodies(), Mat6::Zero()),
       bias(VecX::Zero(model.nv)),
-      IA(model.nbodies(), Mat6::Zero()),
-      pA(model.nbodies(), Force::Zero()),
-      U(model.nbodies()),
-      Dinv(model.nbodies()),
-      u(model.nbodies()),
       qdd(VecX::Zero(model.nv)) {
-  for (int i = 0; i < model.nbodies(); ++i) {
-    const int n = model.joints[i].nv;
-    S[i].setZero(6, n);
-    U[i].setZero(6, n);
-    Dinv[i].setZero(n, n);
-    u[i].setZero(n);
-  }
+  for (int i = 0; i < model.nbodies(); ++i) S[i].setZero(6, model.joints[i].nv);
   // A group may start at root r if every body after r has its parent at or after r.
   int min_parent = model.nbodies();
   for (int i = model.nbodies() - 1; i >= 0; --i) {
@@ -44,6 +33,18 @@ Data::Data(const Model& model)
   std::reverse(groups.begin(), groups.end());
   if (groups.empty() || groups.front() != 0) groups.insert(groups.begin(), 0);  // (a model always starts with a root)
   groups.push_back(model.nbodies());
+  std::size_t largest = 0;
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+    largest = std::max(largest, static_cast<std::size_t>(groups[g + 1] - groups[g]));
+  scratch.resize(largest);
+  joint_code.resize(model.nbodies());
+  for (int i = 0; i < model.nbodies(); ++i) {
+    const Joint& J = model.joints[i];
+    ArticulatedJointCode& jc = joint_code[i];
+    jc.rotational = J.rotationAxes() > 0;
+    for (int k = 0; k < J.rotationAxes(); ++k) jc.axis[k] = static_cast<signed char>(coordinateAxisIndex(J.axes[k]));
+    jc.tree_rotation = model.Xtree[i].E != Mat3::Identity();
+  }
 }
 
 }  // namespace anthrodyn

@@ -2,6 +2,26 @@
 //
 // Each field names its shape and the algorithm (stage) that fills it. Body quantities
 // are in body coordinates unless stated otherwise.
+//
+// What each algorithm leaves in Data after a call (everything else keeps its old contents):
+//
+// | call                       | per-body fields written                  | other outputs      |
+// |----------------------------|------------------------------------------|--------------------|
+// | forwardKinematics(q)       | Xj, Xup, X0, S (and vJ = c = 0)          |                    |
+// | forwardKinematics(q, v)    | + vJ, c, v                               |                    |
+// | forwardKinematics(q, v, a) | + a                                      |                    |
+// | rnea / biasForces          | Xj, Xup, X0, S, vJ, c, v, a_g, f         | tau / bias         |
+// | crba                       | Xj, Xup, S, Ic (and vJ = c = 0)          | M                  |
+// | forwardDynamicsCrba        | as rnea and crba                         | bias, M, M_llt, qdd|
+// | aba                        | none (per-body work in `scratch`)        | qdd                |
+// | hybridDynamics             | none (per-body work in `scratch`)        | (its workspace)    |
+// | computeMomentum/Energy/... | as forwardKinematics(q, v)               | mass, com, ...     |
+//
+// aba and hybridDynamics keep every per-body quantity of their three passes in `scratch`, a
+// buffer for one group of trees (Data::groups) that the next group overwrites: a call streams
+// only q, v, tau in and qdd out (docs/benchmarks.md has the cost per human against K).
+// Callers that want poses, velocities or joint forces after a forward-dynamics call run
+// forwardKinematics or rnea (the Simulator does).
 #pragma once
 
 #include <vector>
@@ -15,10 +35,43 @@ namespace anthrodyn {
 using VecS = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;                ///< <= 6 entries, inline
 using MatD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;   ///< <= 6x6, inline
 
+/// One body of the articulated-body recursions (aba.hpp, hybrid.hpp) in its tree-aligned
+/// frame: the axes of the tree's root body at the current instant, the origin at this body's
+/// origin (aba.hpp says why). Only the first n columns of S, U and the top-left n x n of Dinv
+/// are used (column-major, leading dimension 6 and n), n = the joint's DOF count (hybrid
+/// dynamics: its force DOFs).
+struct ArticulatedBody {  // (field order: pass 1's outputs first, then pass 2's)
+  Mat3 R = Mat3::Identity();  ///< body axes in the root's axes (columns)
+  Vec3 d = Vec3::Zero();      ///< body origin - parent origin, root axes
+  Motion v = Motion::Zero();  ///< velocity (pass 1)
+  Motion c = Motion::Zero();  ///< velocity-product acceleration (S-dot qd); hybrid: + S_P qdd_P
+  Motion a = Motion::Zero();  ///< acceleration, with the gravity offset (pass 3)
+  Mat6 IA = Mat6::Zero();     ///< articulated-body inertia
+  Force pA = Force::Zero();   ///< articulated-body bias force
+  double S[36] = {};          ///< 6 x n motion subspace (hybrid: the force columns first)
+  double U[36] = {};          ///< 6 x n: IA S
+  double Dinv[36] = {};       ///< n x n: (S^T U)^-1 (free root: the Cholesky factor of IA, 6 x 6)
+  double u[6] = {};           ///< n: tau - S^T pA
+  int n = 0;                  ///< columns of S projected out of IA (joint DOFs; hybrid: force DOFs)
+  bool angular = false;       ///< S has a zero linear half (revolute, universal, Euler, spherical)
+  /// angular and n = 3 (S = [s; 0] spans every rotation): pass 2 and 3 use the closed form of
+  /// aba_steps.hpp (ballBackwardStep, ballForwardStep) and keep U = [W = A^-1 B, s^-1], Dinv = A^-1, u = t there.
+  bool ball = false;
+  int col[6] = {};            ///< hybrid: joint column of S's column k (force columns, then prescribed)
+};
+
+/// Per-body constants of pass 1 of aba and hybridDynamics, taken from the Model when Data is
+/// built (as Data::groups is): what a joint's kinematics would otherwise test on every call.
+struct ArticulatedJointCode {
+  signed char axis[3] = {-1, -1, -1};  ///< coordinateAxisIndex of rotation axis k (-1: a general axis)
+  bool rotational = false;             ///< revolute, universal or Euler: S from Joint::rotateAxes
+  bool tree_rotation = false;          ///< Xtree's E is not the identity
+};
+
 struct Data {
   explicit Data(const Model& model);
 
-  // ---- kinematics (forwardKinematics, also filled by rnea/aba/crba) --------------
+  // ---- kinematics (forwardKinematics, also filled by rnea/crba) ------------------
   std::vector<Transform> Xj;   ///< nbodies: child_X_jointframe
   std::vector<Transform> Xup;  ///< nbodies: body_X_parent (Xj * Xtree)
   std::vector<Transform> X0;   ///< nbodies: body_X_world; world pose: R = X0.E^T, p = X0.r
@@ -29,7 +82,7 @@ struct Data {
   std::vector<Motion> a;       ///< nbodies: spatial acceleration (true, without gravity)
 
   // ---- rnea ------------------------------------------------------------------
-  std::vector<Motion> a_g;  ///< nbodies: acceleration with the gravity offset a_0 = -g (RNEA/ABA internal)
+  std::vector<Motion> a_g;  ///< nbodies: acceleration with the gravity offset a_0 = -g (RNEA)
   std::vector<Force> f;     ///< nbodies: spatial force transmitted by joint i from parent to body i
   VecX tau;                 ///< nv: generalized forces (rnea output)
 
@@ -42,18 +95,18 @@ struct Data {
   Eigen::LLT<MatX> M_llt;  ///< factorisation workspace for forwardDynamicsCrba (sized on first use)
   VecX bias;             ///< nv: C(q, v) v + g(q) (biasForces)
 
-  // ---- aba -------------------------------------------------------------------
-  std::vector<Mat6> IA;   ///< nbodies: articulated-body inertia
-  std::vector<Force> pA;  ///< nbodies: articulated-body bias force
-  std::vector<MatS> U;    ///< nbodies: IA S
-  std::vector<MatD> Dinv; ///< nbodies: (S^T U)^-1
-  std::vector<VecS> u;    ///< nbodies: tau_i - S^T pA
-  VecX qdd;               ///< nv: joint accelerations (aba / forwardDynamicsCrba output)
+  // ---- aba, hybridDynamics -----------------------------------------------------
+  VecX qdd;  ///< nv: joint accelerations (aba / forwardDynamicsCrba output)
   /// Independent groups of bodies, from the Model at construction: bodies
   /// [groups[g], groups[g + 1]) form whole trees (no parent outside the group). The O(N)
   /// recursions run all their passes over one group before the next, so a scene of many
   /// humans is processed one human at a time with its workspace in cache.
   std::vector<int> groups;
+  /// Per-body scratch of aba and hybridDynamics for the group being processed: entry k is
+  /// body groups[g] + k. Sized for the largest group (16 entries, ~24 kB, for a scene of
+  /// humans); its contents after a call are those of the last group and are not an output.
+  std::vector<ArticulatedBody> scratch;
+  std::vector<ArticulatedJointCode> joint_code;  ///< nbodies: from the Model at construction
 
   // ---- centre of mass, momentum, energy (computeMomentum / computeEnergy) ---------
   double mass = 0.0;

@@ -69,28 +69,6 @@ Mat3 se3Vinv(const Vec3& phi) {
   return Mat3::Identity() - 0.5 * P + c * P * P;
 }
 
-/// 0, 1 or 2 if `a` is exactly the unit x, y or z axis, else -1.
-inline int coordinateAxis(const Vec3& a) {
-  if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) return 0;
-  if (a.x() == 0.0 && a.y() == 1.0 && a.z() == 0.0) return 1;
-  if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0) return 2;
-  return -1;
-}
-
-/// Rotation by angle (c = cos, s = sin) about the unit axis a (Rodrigues' formula:
-/// R = c 1 + s [a]x + (1 - c) a a^T).
-inline Mat3 rodrigues(const Vec3& a, double c, double s) {
-  Mat3 R = (1.0 - c) * (a * a.transpose());
-  R.diagonal().array() += c;
-  R(0, 1) -= s * a.z();
-  R(1, 0) += s * a.z();
-  R(0, 2) += s * a.y();
-  R(2, 0) -= s * a.y();
-  R(1, 2) -= s * a.x();
-  R(2, 1) += s * a.x();
-  return R;
-}
-
 /// P <- P R(a, theta)^T. For a coordinate axis `ax` this mixes two columns of P
 /// (R about axis i has R_jj = R_kk = c, R_kj = -R_jk = s with j, k the cyclic successors).
 inline void postMultiplyRotationTranspose(Mat3& P, const Vec3& a, int ax, double c, double s) {
@@ -100,7 +78,7 @@ inline void postMultiplyRotationTranspose(Mat3& P, const Vec3& a, int ax, double
     P.col(j) = c * Pj - s * Pk;
     P.col(k) = s * Pj + c * Pk;
   } else {
-    P = P * rodrigues(a, c, s).transpose();
+    P = P * axisAngleRotation(a, c, s).transpose();
   }
 }
 
@@ -210,15 +188,6 @@ Joint Joint::free() {
   return j;
 }
 
-int Joint::rotationAxes() const {
-  switch (type) {
-    case JointType::Revolute: return 1;
-    case JointType::Universal: return 2;
-    case JointType::Euler: return 3;
-    default: return 0;
-  }
-}
-
 std::string Joint::axisSequence() const {
   std::string s;
   for (int k = 0; k < rotationAxes(); ++k) {
@@ -311,7 +280,7 @@ void Joint::calc(const double* q, const double* qd, Transform& Xj, MatS& S, Vec6
       Mat3 P = Mat3::Identity();
       Vec3 s[3];
       for (int k = nv - 1; k >= 0; --k) {
-        const int ax = coordinateAxis(axes[k]);
+        const int ax = coordinateAxisIndex(axes[k]);
         s[k] = ax >= 0 ? Vec3(P.col(ax)) : Vec3(P * axes[k]);
         double sk, ck;
         sinCos(q[k], sk, ck);

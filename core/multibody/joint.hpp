@@ -24,6 +24,7 @@
 #include <random>
 #include <string>
 
+#include "core/spatial/sincos.hpp"
 #include "core/spatial/spatial.hpp"
 
 namespace anthrodyn {
@@ -55,7 +56,9 @@ struct Joint {
   static Joint free();
 
   /// Number of rotation axes of a revolute/universal/Euler joint (0 otherwise).
-  int rotationAxes() const;
+  int rotationAxes() const {
+    return type == JointType::Revolute ? 1 : type == JointType::Universal ? 2 : type == JointType::Euler ? 3 : 0;
+  }
   /// For revolute, universal and Euler joints the sequence as letters when the axes are
   /// coordinate axes (e.g. "zxy"), else an empty string.
   std::string axisSequence() const;
@@ -68,6 +71,16 @@ struct Joint {
   /// per-axis rotations (the hot path of every recursive algorithm; equal to the two
   /// calls above up to rounding). qd may be nullptr (zero velocity: cJ = vJ = 0).
   void calc(const double* q, const double* qd, Transform& Xj, MatS& S, Vec6& cJ, Motion& vJ) const;
+
+  /// Revolute, universal and Euler joints, for their kinematics in another frame F (the
+  /// tree-aligned frames of aba.hpp): given M = the joint frame's axes in F (columns), writes
+  /// s[k] = axis k in F, the columns of the angular part of S in F, and replaces M with the
+  /// child body's axes in F:
+  ///     s[k] = M R(a_0, q_0) ... R(a_{k-1}, q_{k-1}) a_k,   M <- M R(a_0, q_0) ... R(a_{n-1}, q_{n-1}).
+  /// Rotations about coordinate axes mix two columns of M (no 3 x 3 product). `codes`, if
+  /// given, holds coordinateAxisIndex(axes[k]) (cached by the caller), else it is computed.
+  /// Equal to M transform(q).E^T and M Xj^T S of calc() up to rounding.
+  EIGEN_ALWAYS_INLINE void rotateAxes(const double* q, Mat3& M, Vec3* s, const signed char* codes = nullptr) const;
 
   /// qout = q (+) v*dt on the joint's configuration manifold (exponential map).
   void integrate(const double* q, const double* v, double dt, double* qout) const;
@@ -84,6 +97,67 @@ struct Joint {
   /// Largest | |quat| - 1 | among this joint's quaternion parts (0 if none).
   double quaternionNormError(const double* q) const;
 };
+
+/// 0, 1 or 2 if `a` is exactly the unit x, y or z axis, else -1.
+inline int coordinateAxisIndex(const Vec3& a) {
+  if (a.x() == 1.0 && a.y() == 0.0 && a.z() == 0.0) return 0;
+  if (a.x() == 0.0 && a.y() == 1.0 && a.z() == 0.0) return 1;
+  if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0) return 2;
+  return -1;
+}
+
+/// Rotation by an angle (c = cos, s = sin) about the unit axis a (Rodrigues' formula:
+/// R = c 1 + s [a]x + (1 - c) a a^T).
+inline Mat3 axisAngleRotation(const Vec3& a, double c, double s) {
+  Mat3 R = (1.0 - c) * (a * a.transpose());
+  R.diagonal().array() += c;
+  R(0, 1) -= s * a.z();
+  R(1, 0) += s * a.z();
+  R(0, 2) += s * a.y();
+  R(2, 0) -= s * a.y();
+  R(1, 2) -= s * a.x();
+  R(2, 1) += s * a.x();
+  return R;
+}
+
+/// M <- M R(axis i, theta) for the coordinate axis i with cyclic successors j, k: R_jj = R_kk = c,
+/// R_kj = s, R_jk = -s (R_ii = 1), so only columns j and k of M change.
+template <int j, int k>
+EIGEN_ALWAYS_INLINE void postMultiplyCoordinateRotation(Mat3& M, double c, double s) {
+  double* mj = M.data() + 3 * j;
+  double* mk = M.data() + 3 * k;
+  for (int r = 0; r < 3; ++r) {
+    const double a = mj[r], b = mk[r];
+    mj[r] = c * a + s * b;
+    mk[r] = c * b - s * a;
+  }
+}
+
+EIGEN_ALWAYS_INLINE void Joint::rotateAxes(const double* q, Mat3& M, Vec3* s, const signed char* codes) const {
+  const int n = rotationAxes();
+  for (int k = 0; k < n; ++k) {
+    double sk, ck;
+    sinCos(q[k], sk, ck);
+    switch (codes ? codes[k] : coordinateAxisIndex(axes[k])) {
+      case 0:
+        s[k] = M.col(0);
+        postMultiplyCoordinateRotation<1, 2>(M, ck, sk);
+        break;
+      case 1:
+        s[k] = M.col(1);
+        postMultiplyCoordinateRotation<2, 0>(M, ck, sk);
+        break;
+      case 2:
+        s[k] = M.col(2);
+        postMultiplyCoordinateRotation<0, 1>(M, ck, sk);
+        break;
+      default:
+        s[k] = M * axes[k];
+        M = M * axisAngleRotation(axes[k], ck, sk);
+        break;
+    }
+  }
+}
 
 /// SO(3) exponential and logarithm (rotation vector <-> rotation matrix).
 Mat3 so3Exp(const Vec3& phi);
