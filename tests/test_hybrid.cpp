@@ -123,3 +123,25 @@ TEST(Hybrid, AllJointDofsPrescribedGivesRneaTorquesAndFreeBase) {
   EXPECT_LT(relDiff(ws.tau, tau_rnea), 1e-9);
   EXPECT_LT(tau_rnea.head<6>().norm(), 1e-9 * tau_rnea.norm());
 }
+
+// The base-acceleration overload: a0 = 0 is the problem without gravity (the lock impulse's
+// use), and the result must differ from the one with gravity (so the check is not vacuous).
+TEST(Hybrid, BaseAccelerationReplacesGravity) {
+  std::mt19937 rng(5);
+  const Model model = makeHumanoidTree();
+  Model weightless = model;
+  weightless.gravity.setZero();
+  Data data(model);
+  HybridWorkspace ws0(model), ws1(model), wsg(model);
+  const VecX q = model.randomConfiguration(rng);
+  const VecX v = randomVector(rng, model.nv);
+  const VecX tau = randomVector(rng, model.nv, 10.0);
+  const VecX qdd_des = randomVector(rng, model.nv);
+  const std::vector<char> presc = randomSubset(rng, model.nv, 10);
+  hybridDynamics(model, data, ws0, q, v, tau, qdd_des, presc, nullptr, Motion::Zero());
+  hybridDynamics(weightless, data, ws1, q, v, tau, qdd_des, presc);
+  hybridDynamics(model, data, wsg, q, v, tau, qdd_des, presc);
+  EXPECT_LT(relDiff(ws0.qdd, ws1.qdd), 1e-12);
+  EXPECT_LT(relDiff(ws0.tau, ws1.tau), 1e-12);
+  EXPECT_GT(relDiff(ws0.qdd, wsg.qdd), 1e-5);  // 1.6e-4 here
+}

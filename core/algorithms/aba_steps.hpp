@@ -202,17 +202,6 @@ EIGEN_ALWAYS_INLINE void backwardStep(ArticulatedBody& B, ArticulatedBody* P, co
     backwardStepImpl<N, false>(B, P, tauF);
 }
 
-/// Inverse of a symmetric positive-definite 3 x 3 matrix by cofactors.
-EIGEN_ALWAYS_INLINE Mat3 symmetricInverse3(const Mat3& A) {
-  const double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-  const double id = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-  Mat3 R;
-  R << id * c00, id * c01, id * c02, id * c01, id * c11, id * c12, id * c02, id * c12, id * c22;
-  return R;
-}
-
 /// Pass 2 for a joint whose S = [s; 0] spans every rotation (B.ball: an Euler or spherical
 /// joint with all three DOFs free, s 3 x 3 invertible). The projection of Table 7.1 has a
 /// closed form here: with IA = [A B; B^T C] about the body origin, D = s^T A s and
@@ -223,7 +212,8 @@ EIGEN_ALWAYS_INLINE Mat3 symmetricInverse3(const Mat3& A) {
 /// [s^-T tau; f + L c_lin + W^T t]. Keeps A^-1 (in Dinv), W and s^-1 (in U) and t (in u) for
 /// pass 3 (ballForwardStep).
 EIGEN_ALWAYS_INLINE void ballBackwardStep(ArticulatedBody& B, ArticulatedBody* P, const double* tau) {
-  const Mat3 Ainv = symmetricInverse3(B.IA.topLeftCorner<3, 3>());
+  Mat3 Ainv;
+  symmetricInverse3(B.IA.data(), 6, Ainv.data());
   const Mat3 W = Ainv * B.IA.topRightCorner<3, 3>();
   // s^-1 by cofactors: rows (s1 x s2, s2 x s0, s0 x s1) / det s.
   const Eigen::Map<const Vec3> s0(B.S), s1(B.S + 6), s2(B.S + 12);

@@ -10,7 +10,12 @@ HybridWorkspace::HybridWorkspace(const Model& model) : qdd(VecX::Zero(model.nv))
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
                     const ExternalForces* fext) {
-  const Motion a0 = gravityOffset(model);
+  hybridDynamics(model, data, ws, q, v, tau, qdd_des, prescribed, fext, gravityOffset(model));
+}
+
+void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
+                    const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
+                    const ExternalForces* fext, const Motion& a0) {
   // One group of whole trees at a time through all passes, in each tree's reference frame,
   // per-body state in data.scratch (entry i - b for body i), as in aba().
   for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {

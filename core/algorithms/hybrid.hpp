@@ -37,4 +37,11 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
                     const ExternalForces* fext = nullptr);
 
+/// The same with the base acceleration a0 given instead of gravity's offset gravityOffset(model)
+/// = [0; -g] (RBDA sec. 5.3). a0 = 0 solves the problem without gravity, e.g. the velocity
+/// change of an impulse at zero velocity and zero force (main's control/lock_impulse.hpp).
+void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
+                    const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
+                    const ExternalForces* fext, const Motion& a0);
+
 }  // namespace anthrodyn

@@ -12,28 +12,18 @@ namespace anthrodyn {
 
 namespace {
 
-// Inverse of a symmetric positive-definite 3 x 3 block by cofactors.
-inline Mat3 symInverse3(const Mat3& A) {
-  const double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
-  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
-  const double id = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
-  Mat3 R;
-  R << id * c00, id * c01, id * c02, id * c01, id * c11, id * c12, id * c02, id * c12, id * c22;
-  return R;
-}
-
 // Body pivot D = [A B; B^T Dl] (angular / linear 3 x 3 blocks, symmetric positive definite)
 // inverted blockwise: W = A^-1 B, the Schur complement Sl = Dl - B^T W, and
 //     D^-1 = [A^-1 + W Sl^-1 W^T   -W Sl^-1]
 //            [-Sl^-1 W^T            Sl^-1  ]
 // Ainv, W and Sl are kept: they give Nc^-1 of rotational joints without another inverse.
 void invertPivot(const Mat6& D, Mat3& Ainv, Mat3& W, Mat3& Sl, Mat6& Dinv) {
-  Ainv = symInverse3(D.topLeftCorner<3, 3>());
+  symmetricInverse3(D.data(), 6, Ainv.data());
   W.noalias() = Ainv * D.topRightCorner<3, 3>();
   Sl = D.bottomRightCorner<3, 3>();
   Sl.noalias() -= D.bottomLeftCorner<3, 3>() * W;
-  const Mat3 Sli = symInverse3(Sl);
+  Mat3 Sli;
+  symmetricInverse3(Sl.data(), 3, Sli.data());
   const Mat3 Dal = -W * Sli;
   Mat3 Daa = Ainv;
   Daa.noalias() -= Dal * W.transpose();

@@ -1,6 +1,7 @@
 // Small dense symmetric positive-definite (SPD) solves: Cholesky A = L L^T on raw
 // column-major storage, the one copy every algorithm uses (ABA's joint blocks D = S^T IA S
-// and free-joint IA, Baraff's joint pivots Nc, the test-force coefficient matrix K).
+// and free-joint IA, Baraff's joint pivots Nc, the test-force coefficient matrix K), and the
+// cofactor inverse of a 3 x 3 SPD block.
 //
 // Sizes: N > 0 is the size known at compile time, so the loops unroll (the 1..6 of a joint);
 // N = kDynamicSize takes the size n at run time (the test-force method's m x m). `ld` is the
@@ -100,6 +101,19 @@ int spdInverse(const double* A, double* Ainv, int ldIn = N, int ldOut = N, int n
   const int bad = choleskyFactor<N>(L, kMax, n);
   choleskyInverse<N>(L, Ainv, kMax, ldOut, n);
   return bad;
+}
+
+/// Inverse of a symmetric positive-definite 3 x 3 matrix by cofactors (ABA's ball-joint
+/// block A, Baraff's body-pivot blocks): A column-major with leading dimension ld (its upper
+/// triangle is read), Ainv packed 3 x 3 column-major (written in full).
+inline void symmetricInverse3(const double* A, int ld, double* Ainv) {
+  const double a00 = A[0], a01 = A[ld], a02 = A[2 * ld], a11 = A[ld + 1], a12 = A[2 * ld + 1], a22 = A[2 * ld + 2];
+  const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
+  const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
+  const double id = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02);
+  Ainv[0] = id * c00, Ainv[1] = id * c01, Ainv[2] = id * c02;
+  Ainv[3] = id * c01, Ainv[4] = id * c11, Ainv[5] = id * c12;
+  Ainv[6] = id * c02, Ainv[7] = id * c12, Ainv[8] = id * c22;
 }
 
 }  // namespace anthrodyn
