@@ -441,15 +441,16 @@ void Simulator::bodyPoses(double* out) const {
 
 void Simulator::summary(StateSummary& out, double* poses) const {
   const Impl& s = *impl_;
-  forwardKinematics(s.full, s.fdata, s.q, s.v);
-  energyFromKinematics(s.full, s.fdata);
-  momentumFromKinematics(s.full, s.fdata);  // (fills the centre of mass too)
-  out.kinetic = s.fdata.kinetic;
-  out.potential = s.fdata.potential;
-  out.momentum = s.fdata.h0;
-  out.angular_momentum_com = s.fdata.L_com;
-  out.com = s.fdata.com;
-  if (poses) worldPoses(s.full, s.fdata, poses);
+  Data& d = s.out.data();
+  forwardKinematics(s.full, d, s.q, s.v);
+  energyFromKinematics(s.full, d);
+  momentumFromKinematics(s.full, d);  // (fills the centre of mass too)
+  out.kinetic = d.kinetic;
+  out.potential = d.potential;
+  out.momentum = d.h0;
+  out.angular_momentum_com = d.L_com;
+  out.com = d.com;
+  if (poses) worldPoses(s.full, d, poses);
 }
 
 int Simulator::activeDofs() const { return impl_->full.nv - impl_->nlocked; }
