@@ -242,12 +242,13 @@ TEST(Mocap, RealClipsGiveFiniteTorquesAndBodyWeightOnAverage) {
     for (const auto& fr : r.joint_force)
       for (const Force& f : fr) ASSERT_TRUE(f.allFinite()) << file;
     // The internal forces balance every segment (Newton-Euler, body coordinates, about the
-    // body origin): the force its joint transmits minus those it passes to its children is
-    // I (a - g) + v x* I v, with v, a from forward kinematics of the frame's (q, v, a) --
-    // independently of the RNEA that produced them. A force in the wrong frame, about the
-    // wrong point or from the wrong side of a joint breaks it.
+    // body origin): the force its joint transmits minus those it passes to its children, plus
+    // the ground reaction on a foot, is I (a - g) + v x* I v, with v, a from forward kinematics
+    // of the frame's (q, v, a) -- independently of the RNEA that produced them. A force in the
+    // wrong frame, about the wrong point or from the wrong side of a joint breaks it.
     {
       Data d(m);
+      const int foot_body[2] = {m.bodyIndex("r_foot"), m.bodyIndex("l_foot")};  // FootReactions order
       for (int k = r.interior_begin; k < r.interior_end; k += 25) {
         forwardKinematics(m, d, r.q.row(k).transpose(), r.v.row(k).transpose(), r.a.row(k).transpose());
         const auto& f = r.joint_force[k];
@@ -257,6 +258,8 @@ TEST(Mocap, RealClipsGiveFiniteTorquesAndBodyWeightOnAverage) {
           Force net = f[i];
           for (int c = 0; c < m.nbodies(); ++c)
             if (m.parent[c] == i) net -= d.Xup[c].applyTransposeForce(f[c]);
+          for (int ft = 0; ft < 2; ++ft)  // world wrench about the world origin -> body i
+            if (i == foot_body[ft]) net += d.X0[i].applyForce(r.feet.wrench[ft].row(k).transpose());
           Motion g = Motion::Zero();
           g.tail<3>() = d.X0[i].rotation().transpose() * m.gravity;  // gravity in body coordinates
           const Force ne = m.inertia[i].apply(d.a[i] - g) + crossForce(d.v[i], m.inertia[i].apply(d.v[i]));

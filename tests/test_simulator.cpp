@@ -123,11 +123,9 @@ TEST(Simulator, SummaryEqualsTheSingleGettersWithoutAllocating) {
   std::vector<double> poses(7 * m.nbodies()), expected(7 * m.nbodies());
   StateSummary s;
   sim->summary(s);  // warm-up; without poses
-  g_allocations = 0;
-  g_counting = true;
-  sim->summary(s, poses.data());
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const Counts n = countAllocations([&] { sim->summary(s, poses.data()); });
+  EXPECT_EQ(n.news, 0);
+  EXPECT_EQ(n.mallocs, 0);
   // the same functions on the same kinematics pass: the same numbers, exactly
   EXPECT_EQ(s.kinetic, sim->kineticEnergy());
   EXPECT_EQ(s.potential, sim->potentialEnergy());
