@@ -66,6 +66,7 @@ test('one Simulator step (Euler, RK4) matches the native build to 1e-12', () => 
   for (const scene of ref.scenes) {
     sim.setHumans(scene.humans);
     sim.setLimitsEnabled(false);
+    sim.setGroundEnabled(false); // the reference is a bare native Simulator: no ground
     sim.setTimeStep(0.001);
     for (const [k, c] of scene.cases.entries()) {
       for (const integ of ['euler', 'rk4']) {
