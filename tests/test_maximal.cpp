@@ -69,6 +69,14 @@ TEST(Maximal, HumanRoundTripWithoutGuess) {
   EXPECT_LT(twistDiff(s, s2), 1e-11);
 }
 
+// Under AddressSanitizer (scripts/test.sh's sanitizer stage, where this run is 85x slower: 130 s)
+// the same code runs for 1 s; the 10-s bound is checked by the Release suite.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kDriftSteps = 1000;
+#else
+constexpr int kDriftSteps = 10000;
+#endif
+
 TEST(Maximal, DriftStaysBelowMicrometreOverTenSeconds) {
   // The human with its pelvis pinned to the world (an extra, Faure row), random initial
   // velocities and a joint-space PD hold (tau = -20 q - 2 v, recomputed from the fitted
@@ -89,7 +97,7 @@ TEST(Maximal, DriftStaysBelowMicrometreOverTenSeconds) {
     sim.setProjection(projection);
     sim.setReducedState(q, v);
     ConstraintDrift worst;
-    for (int k = 0; k < 10000; ++k) {
+    for (int k = 0; k < kDriftSteps; ++k) {
       sim.reducedState(qr, vr);
       for (int j = 0; j < model.nv; ++j) {
         const int iq = model.qIndexOfDof(j);
@@ -107,8 +115,8 @@ TEST(Maximal, DriftStaysBelowMicrometreOverTenSeconds) {
     RecordProperty(tag + "_joint_position_m", std::to_string(worst.joint_position));
     RecordProperty(tag + "_joint_rotation_rad", std::to_string(worst.joint_rotation));
     RecordProperty(tag + "_pin_m", std::to_string(worst.extra_position));
-    std::printf("%s: max over 10 s: joint drift %.3g m, %.3g rad; pin %.3g m; joint velocity %.3g\n", tag.c_str(),
-                worst.joint_position, worst.joint_rotation, worst.extra_position, worst.joint_velocity);
+    std::printf("%s: max over %g s: joint drift %.3g m, %.3g rad; pin %.3g m; joint velocity %.3g\n", tag.c_str(),
+                kDriftSteps * 1e-3, worst.joint_position, worst.joint_rotation, worst.extra_position, worst.joint_velocity);
     if (projection) {
       EXPECT_LT(worst.joint_position, 1e-6);
       EXPECT_LT(worst.extra_position, 1e-6);

@@ -150,6 +150,7 @@ function setUp(ours, mj, K, integrator) {
   sim.setTimeStep(DT);
   sim.setAlgorithm('aba');
   sim.setLimitsEnabled(false);
+  sim.setGroundEnabled(false); // contacts off in both engines (a new scene stands on the ground)
   sim.setGravity(G);
   const model = JSON.parse(sim.modelJson());
   const nq = sim.nq(), nv = sim.nv(), nb = sim.nbodies();
