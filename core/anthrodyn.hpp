@@ -1,5 +1,5 @@
 // Umbrella header: every public header of the engine, folder by folder (README "Layout").
-// Internal headers (algorithms/aba_steps.hpp) are not part of it.
+// Internal headers (algorithms/aba_steps.hpp, algorithms/aba_kernels.hpp) are not part of it.
 #pragma once
 
 // spatial algebra
@@ -35,6 +35,15 @@
 #include "core/control/lock_impulse.hpp"
 #include "core/control/prescribed_dynamics.hpp"
 #include "core/control/test_force.hpp"
+// contact: geometry, broad phase, the compliant model, the stage the Simulator runs
+#include "core/contact/broad_phase.hpp"
+#include "core/contact/collision.hpp"
+#include "core/contact/compliant.hpp"
+#include "core/contact/contact_settings.hpp"
+#include "core/contact/contact_stage.hpp"
+#include "core/contact/ground.hpp"
+#include "core/contact/pair_filter.hpp"
+#include "core/contact/shapes.hpp"
 // simulation
 #include "core/sim/scenarios.hpp"
 #include "core/sim/scene.hpp"
@@ -45,9 +54,14 @@
 #include "core/human/human.hpp"
 // files
 #include "core/io/bvh.hpp"
+#include "core/io/force_plates.hpp"
 #include "core/io/model_io.hpp"
 #include "core/io/urdf.hpp"
 // measured motion
+#include "core/mocap/ground_reaction.hpp"
 #include "core/mocap/mocap_dynamics.hpp"
+#include "core/mocap/nnls.hpp"
+#include "core/mocap/plate_frames.hpp"
 #include "core/mocap/retarget.hpp"
 #include "core/mocap/savitzky_golay.hpp"
+#include "core/mocap/skeleton_map.hpp"
