@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/momentum.hpp"
@@ -463,6 +464,64 @@ TEST(ContactPhysics, StandingHumanDoesNotDriftOver60Seconds) {
       EXPECT_GE(fewest, 6);
       EXPECT_TRUE(converged);
     }
+  }
+}
+
+TEST(ContactPhysics, StandingHumanSwitchedFromCompliantToRigidComesToRest) {
+  // `stand` under the compliant model, switched to the rigid one mid-sway (after 0.3 s and
+  // 0.7 s, as in the page): the statue, 3.8 mm deep on its heels and swaying (kinetic energy
+  // 0.21 / 0.07 J), is stopped by the plastic contacts and stands still within 0.2 s
+  // (docs/contact.md "Switching models mid-run"). The rigid model keeps the compliant depth it
+  // inherits (lifting it out at once raised the body 3.2 mm, +2.37 J, and left it rocking heel to
+  // toe for 8 s), also across a rebuild of the reduced model (a lock change 1 s after the switch); so
+  // the mechanical energy never rises above its value at the switch by more than 1e-4 J (the
+  // projection of the contacts' own drift; it falls by 1.7 / 0.5 mJ here), no contact gets
+  // deeper than at the switch, and at the end both feet carry the weight (1 %).
+  // Under AddressSanitizer (~30x slower) the 0.3 s switch only, the lock change 0.4 s after it.
+#ifdef __SANITIZE_ADDRESS__
+  const std::vector<int> switches = {300};
+  const int lock_step = 400, steps = 600;
+#else
+  const std::vector<int> switches = {300, 700};
+  const int lock_step = 1000, steps = 1300;
+#endif
+  for (int switch_steps : switches) {
+    auto sim = makeScenario("stand", 1);
+    const Model& m = sim->model();
+    const double weight = -m.totalMass() * m.gravity.z();
+    sim->step(switch_steps);
+    useModel(*sim, ContactModel::Rigid);
+    const double e0 = sim->kineticEnergy() + sim->potentialEnergy(), ke0 = sim->kineticEnergy();
+    double rise = -HUGE_VAL, ke_late = 0.0, deepest = 0.0, deepest0 = 0.0;
+    for (int k = 0; k < steps; ++k) {
+      // a lock change rebuilds the reduced model (a new rigid solver): it keeps the depths too
+      if (k == lock_step) sim->setControl(sim->dofIndex("r_knee_flexion"), ControlMode::Locked);
+      sim->step(1);
+      if (k == 0)  // the first rigid step's contacts: found at the state of the switch
+        for (int c = 0; c < sim->contactCount(); ++c) deepest0 = std::max(deepest0, sim->contacts()[c].depth);
+      ASSERT_TRUE(sim->q().allFinite());
+      rise = std::max(rise, sim->kineticEnergy() + sim->potentialEnergy() - e0);
+      // at rest from 0.2 s on; the step of the rebuild starts its solve cold (1.6e-9 J; 1e-22 in 5 steps)
+      if (k >= 200 && k != lock_step) ke_late = std::max(ke_late, sim->kineticEnergy());
+      for (int c = 0; c < sim->contactCount(); ++c) deepest = std::max(deepest, sim->contacts()[c].depth);
+    }
+    double fz = 0.0, fz_min = HUGE_VAL;
+    for (const FootLoad& f : sim->footLoads()) {
+      fz += f.force.z();
+      fz_min = std::min(fz_min, f.force.z());
+    }
+    std::printf("switched after %d steps (kinetic energy %.4f J, deepest %.3f mm): energy rise <= %.2e J, kinetic "
+                "energy from 0.2 s on <= %.2e J, deepest %.3f mm, %d contacts, Fz/W %.6f, lighter foot %.3f W\n",
+                switch_steps, ke0, 1e3 * deepest0, rise, ke_late, 1e3 * deepest, sim->contactCount(), fz / weight,
+                fz_min / weight);
+    EXPECT_GT(ke0, 0.05);  // it was swaying: there is something to stop
+    EXPECT_LT(rise, 1e-4);
+    EXPECT_LT(ke_late, 1e-9);
+    EXPECT_LT(deepest, deepest0 + 1e-6);
+    EXPECT_NEAR(fz / weight, 1.0, 1e-2);
+    EXPECT_GT(fz_min, 0.2 * weight);  // on both feet
+    EXPECT_GE(sim->contactCount(), 6);
+    EXPECT_TRUE(sim->rigidSolverStats().converged);
   }
 }
 

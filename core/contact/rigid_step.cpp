@@ -13,16 +13,18 @@ void RigidContactSolver::reserve(int n) {
   if (n <= capacity()) return;
   frames_.resize(n);
   for (VecX* x : {&w_, &w0_, &wminus_, &lambda_, &corr_, &zeros3_}) x->setZero(3 * n);
-  for (VecX* x : {&b_, &mu_, &e_, &zeros_}) x->setZero(n);
+  for (VecX* x : {&b_, &mu_, &e_, &zeros_, &allow_}) x->setZero(n);
   G_.setZero(3 * n, 3 * n);
   prev_key_.resize(n);
   prev_impulse_.resize(n);
+  prev_allow_.resize(n);
 }
 
 void RigidContactSolver::setup(const ReducedModel& r, const VecX& q, const VecX& v, std::vector<Contact>& contacts,
-                               int n, const Ground& g, const ContactSettings& s) {
+                               int n, const Ground& g, const ContactSettings& s, bool inherit) {
   if (n > capacity()) reserve(std::max(n, 2 * capacity()));  // the one allocation: more contacts than ever before
   n_ = n;
+  if (inherit) prev_n_ = 0;  // a rigid phase before the compliant one is another time
   forwardKinematics(r.model, kin_, q, v);
   for (int k = 0; k < n; ++k) {
     Contact& c = contacts[k];
@@ -40,11 +42,14 @@ void RigidContactSolver::setup(const ReducedModel& r, const VecX& q, const VecX&
     const bool ground = c.other_shape < 0;
     mu_[k] = ground ? g.friction : s.friction;
     e_[k] = ground ? g.restitution : 0.0;
-    // warm start: the same shape pair in the last step
+    // warm start and allowance: the same shape pair in the last step; after compliant steps
+    // the allowance is the compliant deformation beyond the slop
     lambda_.segment<3>(3 * k).setZero();
+    allow_[k] = inherit ? std::max(0.0, c.depth - s.rigid.slop) : 0.0;
     for (int j = 0; j < prev_n_; ++j)
       if (prev_key_[j].first == c.shape && prev_key_[j].second == c.other_shape) {
         lambda_.segment<3>(3 * k).noalias() = f.dirs.transpose() * prev_impulse_[j];
+        allow_[k] = prev_allow_[j];
         break;
       }
   }
@@ -78,11 +83,12 @@ void RigidContactSolver::recordForces(std::vector<Contact>& contacts, double h) 
 bool RigidContactSolver::projection(const std::vector<Contact>& contacts, double h, const RigidParams& p,
                                     ExternalForces& F) {
   proj_stats_ = PgsStats();
-  // w+ = G lambda + w0: the contact velocities after the step; d+ = d - h w+_n.
+  // w+ = G lambda + w0: the contact velocities after the step; d+ = d - h w+_n. Only depth
+  // beyond the slop and the contact's allowance is drift.
   bool any = false;
   for (int k = 0; k < n_; ++k) {
     const double wn = w0_[3 * k] + G_.row(3 * k).head(3 * n_).dot(lambda_.head(3 * n_));
-    b_[k] = contacts[k].depth - h * wn - p.slop;
+    b_[k] = contacts[k].depth - h * wn - p.slop - allow_[k];
     any = any || b_[k] > 0.0;
   }
   if (!any) return false;
@@ -97,6 +103,7 @@ void RigidContactSolver::remember(const std::vector<Contact>& contacts) {
   for (int k = 0; k < n_; ++k) {
     prev_key_[k] = {contacts[k].shape, contacts[k].other_shape};
     prev_impulse_[k].noalias() = frames_[k].dirs * lambda_.segment<3>(3 * k);
+    prev_allow_[k] = allow_[k];
   }
   prev_n_ = n_;
 }

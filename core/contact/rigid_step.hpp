@@ -16,7 +16,13 @@
 //   projection   drift: the depth predicted after the step, d+ = d - h w+_n, above the slop
 //                is removed by a position correction dq = M^-1 J^T mu with G_nn mu >= d+ - slop
 //                (the same G, frictionless PGS): a post-step projection (Cline & Pai 2003), no
-//                velocity change, so it adds no kinetic energy
+//                velocity change, so it adds no kinetic energy -- but m g dz of potential energy
+//   inherited    depth: at the first rigid step after compliant steps (setup's `inherit`), each
+//                contact's depth beyond the slop is the compliant model's deformation, not drift;
+//                it is that contact's allowance a (G_nn mu >= d+ - slop - a) while the contact
+//                persists (the velocity step never lets a contact approach, so it can only rise
+//                out of it), dropped when it opens. Lifting it out would raise the body by it
+//                at once: m g dz of potential energy (docs/contact.md "Switching models mid-run")
 //
 // Buffers are sized by reserve(n) (the caller does it outside the step); a step with more
 // contacts than reserved grows them (allocates) once.
@@ -43,9 +49,11 @@ class RigidContactSolver {
   int capacity() const { return static_cast<int>(frames_.size()); }
 
   /// The first n contacts at the state (q, v) of the reduced model r.model: frames, points
-  /// (fills Contact::point_body / other_point_body), mu, e, w- and the warm start.
+  /// (fills Contact::point_body / other_point_body), mu, e, w-, the warm start and the depth
+  /// allowances. inherit: the depths are not this solver's (a compliant step, or a rebuild mid-run
+  /// before it): beyond the slop they become the allowances; the last rigid step is forgotten.
   void setup(const ReducedModel& r, const VecX& q, const VecX& v, std::vector<Contact>& contacts, int n,
-             const Ground& g, const ContactSettings& s);
+             const Ground& g, const ContactSettings& s, bool inherit = false);
   /// G by test impulses; response(F, dv) as for delassusTestImpulse.
   template <class Response>
   void delassus(const Model& model, const VecX& q, Response&& response) {
@@ -63,7 +71,7 @@ class RigidContactSolver {
   /// The contact outputs: normal_force = lambda_n / h, friction = lambda_t / h (world).
   void recordForces(std::vector<Contact>& contacts, double h) const;
   /// Drift: the correction impulses mu as spatial impulses in F (zeroed first); false if no
-  /// contact is predicted deeper than p.slop after the step of length h.
+  /// contact is predicted deeper than p.slop plus its allowance after the step of length h.
   bool projection(const std::vector<Contact>& contacts, double h, const RigidParams& p, ExternalForces& F);
   /// Keep this step's impulses for the next step's warm start.
   void remember(const std::vector<Contact>& contacts);
@@ -83,10 +91,11 @@ class RigidContactSolver {
   int n_ = 0;
   std::vector<ContactFrame> frames_;
   ExternalForces F_;
-  VecX dv_, w_, w0_, wminus_, b_, mu_, e_, lambda_, corr_, zeros3_, zeros_;
+  VecX dv_, w_, w0_, wminus_, b_, mu_, e_, lambda_, corr_, zeros3_, zeros_, allow_;
   MatX G_;
   std::vector<std::pair<int, int>> prev_key_;  ///< (shape, other_shape) of the last step's contacts
   std::vector<Vec3> prev_impulse_;             ///< their impulses, world
+  std::vector<double> prev_allow_;             ///< their depth allowances
   int prev_n_ = 0;
   PgsStats stats_, proj_stats_;
 };

@@ -127,6 +127,11 @@ struct Simulator::Impl {
   // ---- outputs ----------------------------------------------------------------------
   mutable StepOutputs out;  // the one lazily filled member: internal forces on first access
   int solves_step = 0;      // dynamics solves of the step in progress / last step
+  // The next rigid step inherits the contacts' depths beyond the slop as allowances (rigid_step.hpp)
+  // instead of lifting them out: after a compliant step (its deformation), and after a rebuild
+  // mid-run (the new solver has no memory of the allowances). Not after setState / reset.
+  bool inherit_depths = false;
+  bool fresh = true;  // no step since the last restart
 
   // ---------------------------------------------------------------------------------
   /// Rebuild the reduced stage if the lock set changed (allocates; never inside step), and
@@ -146,6 +151,7 @@ struct Simulator::Impl {
   }
   void rebuild(Algorithm a) {
     red = std::make_unique<ReducedStage>(full, controls.lockedMask(), q, a, shapes, filter.get());
+    inherit_depths = inherit_depths || !fresh;
     dirty = false;
     out.invalidate();  // the holding torques belong to the lock set
   }
@@ -157,6 +163,8 @@ struct Simulator::Impl {
     for (int d = 0; d < full.nv; ++d)
       if (controls.locked(d)) v[d] = 0.0;
     t = 0.0;
+    inherit_depths = false;  // a new state: its depths are the rigid model's to lift
+    fresh = true;
     dirty = true;  // locked values may have changed
     out.clear(q, v);
     if (red) red->contact.clearRecord();
@@ -253,7 +261,8 @@ struct Simulator::Impl {
     ContactStage& cs = s.contact;
     const int n = cs.detect(data, ground, contact);
     RigidContactSolver& rs = s.rigid;
-    rs.setup(s.r, s.q, s.v, cs.recordedContacts(), n, ground, contact);
+    rs.setup(s.r, s.q, s.v, cs.recordedContacts(), n, ground, contact, inherit_depths);
+    inherit_depths = fresh = false;
     // response(F, dv): the velocity change of impulses F, the same dynamics with F added
     const double scale = 1e3 * std::max(1.0, s.a_free.cwiseAbs().maxCoeff());
     auto response = [&](const ExternalForces& F, VecX& dv) {
@@ -306,6 +315,8 @@ struct Simulator::Impl {
       ++stage;
     };
     anthrodyn::step(integ, s.r.model, s.ws, s.q, s.v, dt, fd);
+    inherit_depths = contact.model == ContactModel::Compliant && s.contact.active(ground, contact);
+    fresh = false;
     const int bad = firstNonFinite(s.q);
     if (bad >= 0) fail("integration gave a non-finite configuration", dofOfCoordinate(s.r.model, bad));
     checkFinite(s.v, "integration gave a non-finite velocity");
