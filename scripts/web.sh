@@ -5,7 +5,8 @@
 #   scripts/web.sh wasm       only the wasm module, copied to web/wasm/ for the app
 #   scripts/web.sh serve      build, then serve dist/ on localhost and print the URL
 #   scripts/web.sh dev        build the wasm, then the vite dev server (live reload) on web/
-#   scripts/web.sh test       build, build the native reference, run the Node and browser tests
+#   scripts/web.sh test       build, build the native reference, check the wasm SIMD kernels,
+#                             run the Node and browser tests
 #
 # Needs: emscripten, node/npm, chromium (Debian packages; scripts/setup.sh installs them).
 set -euo pipefail
@@ -74,6 +75,9 @@ case "$cmd" in
     ;;
   test)
     build_wasm; bundle; native_reference
+    stage "wasm SIMD kernels against the scalar path (tests/web/kernels_check.cpp)"
+    cmake --build build-wasm --target anthrodyn_kernels_check -j"$JOBS"
+    node build-wasm/wasm/anthrodyn_kernels_check.js
     stage "Node tests of the wasm module"
     node --test tests/web/node/
     stage "browser tests (Playwright + Debian Chromium, headless)"

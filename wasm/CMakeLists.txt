@@ -93,3 +93,14 @@ target_link_libraries(anthrodyn_portable_bench_simd PRIVATE anthrodyn_core_wasm_
 target_compile_options(anthrodyn_portable_bench_simd PRIVATE ${ANTHRODYN_WARNINGS})
 set_target_properties(anthrodyn_portable_bench_simd PROPERTIES SUFFIX ".js")
 target_link_options(anthrodyn_portable_bench_simd PRIVATE ${_bench_link_flags} -msimd128)
+
+# The -msimd128 kernels of core/algorithms/aba_kernels_simd128.hpp against the scalar
+# reference (kernels::scalar), in WebAssembly (issue 17; tests/web/kernels_check.cpp):
+# header-only, a plain Node program like the harness above, run by `scripts/web.sh test`.
+# Not part of `all`.
+add_executable(anthrodyn_kernels_check EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/web/kernels_check.cpp)
+target_include_directories(anthrodyn_kernels_check PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(anthrodyn_kernels_check SYSTEM PRIVATE ${_eigen_inc})
+target_compile_options(anthrodyn_kernels_check PRIVATE ${ANTHRODYN_WARNINGS} ${ANTHRODYN_WASM_FLAGS} -msimd128)
+set_target_properties(anthrodyn_kernels_check PROPERTIES SUFFIX ".js")
+target_link_options(anthrodyn_kernels_check PRIVATE ${_bench_link_flags} -msimd128)

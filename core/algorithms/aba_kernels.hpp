@@ -10,7 +10,11 @@
 //
 // On column-major raw arrays (6 x 6 IA, 6 x N S and U, N x N D and Dinv, 6-vectors); the
 // projections are Eigen fixed-size products (AVX2/FMA packets with -march=x86-64-v3),
-// shiftToParent plain scalar code.
+// shiftToParent plain scalar code. These are kernels::scalar::*, the reference; a wasm build
+// with -msimd128 (__wasm_simd128__) calls instead the f64x2 versions of projectInertia,
+// articulatedInertia and shiftToParent in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm
+// SIMD packets), with the same signatures: kernels::projectInertia etc. name whichever the
+// build uses. Native builds use the scalar ones, unchanged.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +29,8 @@ template <int N>
 using MatNN = Eigen::Matrix<double, N, N>;
 template <int N>
 using VecN = Eigen::Matrix<double, N, 1>;
+
+namespace scalar {
 
 /// The translation congruence of pass 2 (RBDA eq. 2.66 with E = 1): a body whose origin is
 /// at d from its parent's (same axes) has X = [1 0; -dx 1] from the parent's frame to its
@@ -137,5 +143,21 @@ EIGEN_ALWAYS_INLINE void articulatedInertia(const double* IA, const double* pA, 
   pam.noalias() += Iam * Eigen::Map<const Motion>(c);
   pam.noalias() += W * Eigen::Map<const VecN<N>>(u);
 }
+
+}  // namespace scalar
+
+using scalar::shiftLinearToParent;
+#if defined(__wasm_simd128__)
+}  // namespace anthrodyn::kernels
+#include "core/algorithms/aba_kernels_simd128.hpp"
+namespace anthrodyn::kernels {
+using simd128::articulatedInertia;
+using simd128::projectInertia;
+using simd128::shiftToParent;
+#else
+using scalar::articulatedInertia;
+using scalar::projectInertia;
+using scalar::shiftToParent;
+#endif
 
 }  // namespace anthrodyn::kernels

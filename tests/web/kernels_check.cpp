@@ -1,0 +1,199 @@
+// The WebAssembly SIMD kernels (core/algorithms/aba_kernels_simd128.hpp) against the scalar
+// reference (kernels::scalar, aba_kernels.hpp), in WebAssembly: compiled with -msimd128 by the
+// emscripten tree (target anthrodyn_kernels_check, wasm/CMakeLists.txt, not in `all`) and run
+// under Node by `scripts/web.sh test`:
+//
+//   node build-wasm/wasm/anthrodyn_kernels_check.js
+//
+// Random inputs shaped like pass 2's (IA symmetric positive definite, D^-1 the inverse of
+// the D the projection gives, an Ia that came out of articulatedInertia), every kernel and
+// every joint size the recursions instantiate. Error of an output = max |simd - scalar| over
+// the array, relative to the size of what was summed: max |scalar| for the products (U, D,
+// the shifted IAp), and for the differences of Table 7.1 the magnitude of their terms,
+// max (|IA| + |U| |D^-1| |U|^T) for Ia, max (|pA| + |Ia| |c| + |U| |D^-1| |u|) for pa (Ia itself
+// can be all cancellation: S square and invertible gives Ia = 0 exactly, rounding noise in
+// both versions). Each must be <= 1e-13. An
+// angular S gets NaN in its unread rows 3..5: reading them would show. Exit status 1 on any
+// failure; one line per kernel with its worst error.
+#if !defined(__wasm_simd128__)
+#error "kernels_check.cpp checks the -msimd128 kernels: compile it with -msimd128"
+#endif
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "core/algorithms/aba_kernels.hpp"
+
+namespace {
+
+using namespace anthrodyn;
+namespace K = anthrodyn::kernels;
+
+constexpr double kTol = 1e-13;
+constexpr int kTrials = 500;
+std::mt19937 rng(17);
+std::uniform_real_distribution<double> U(-1.0, 1.0);
+int failures = 0;  // (report() counts)
+
+/// max |a - ref| / scale (scale <= 0: max |ref|); NaN anywhere counts as infinite.
+double relErr(const double* a, const double* ref, int n, double scale = 0.0) {
+  double err = 0.0, refmax = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double e = std::abs(a[i] - ref[i]);
+    err = std::isnan(e) ? std::numeric_limits<double>::infinity() : std::max(err, e);
+    refmax = std::max(refmax, std::abs(ref[i]));
+  }
+  if (scale <= 0.0) scale = refmax;
+  return scale > 0.0 ? err / scale : err;
+}
+
+struct Worst {
+  std::string name;
+  double err = 0.0;
+  void add(double e) { err = std::isnan(e) ? std::numeric_limits<double>::infinity() : std::max(err, e); }
+  void report() const {
+    const bool ok = err <= kTol;
+    std::printf("%-34s worst relative error %.2e over %d random inputs: %s\n", name.c_str(), err, kTrials,
+                ok ? "ok" : "FAIL (> 1e-13)");
+    if (!ok) ++failures;
+  }
+};
+
+/// A random symmetric positive-definite 6 x 6 of inertia-like scale (M M^T + 0.1).
+Mat6 randomSpd() {
+  Mat6 M;
+  for (int i = 0; i < 36; ++i) M.data()[i] = U(rng);
+  return M * M.transpose() + 0.1 * Mat6::Identity();
+}
+
+/// A 6 x N S; Angular: rows 3..5 NaN (the kernels must not read them).
+template <int N, bool Angular>
+kernels::Mat6N<N> randomS() {
+  kernels::Mat6N<N> S;
+  for (int i = 0; i < 6 * N; ++i) S.data()[i] = U(rng);
+  if (Angular) S.template bottomRows<3>().setConstant(std::numeric_limits<double>::quiet_NaN());
+  return S;
+}
+
+template <int N, bool Angular>
+void checkProjection() {
+  Worst wU{"projectInertia<" + std::to_string(N) + (Angular ? ", angular> U" : ", general> U")};
+  Worst wD{"projectInertia<" + std::to_string(N) + (Angular ? ", angular> D" : ", general> D")};
+  for (int t = 0; t < kTrials; ++t) {
+    const Mat6 IA = randomSpd();
+    const auto S = randomS<N, Angular>();
+    double U0[6 * N], D0[N * N], U1[6 * N], D1[N * N];
+    K::scalar::projectInertia<N, Angular>(IA.data(), S.data(), U0, D0);
+    K::simd128::projectInertia<N, Angular>(IA.data(), S.data(), U1, D1);
+    wU.add(relErr(U1, U0, 6 * N));
+    wD.add(relErr(D1, D0, N * N));
+  }
+  wU.report();
+  wD.report();
+}
+
+/// IA, U, D^-1 and the inputs of articulatedInertia as pass 2 has them (scalar projection).
+template <int N>
+void articulatedInputs(Mat6& IA, double* Uk, double* Dinv) {
+  IA = randomSpd();
+  const auto S = randomS<N, false>();
+  double D[N * N];
+  K::scalar::projectInertia<N, false>(IA.data(), S.data(), Uk, D);
+  Eigen::Map<kernels::MatNN<N>> out(Dinv);
+  out = Eigen::Map<const kernels::MatNN<N>>(D).inverse();
+}
+
+template <int N>
+void checkArticulated() {
+  Worst wI{"articulatedInertia<" + std::to_string(N) + "> Ia"};
+  Worst wp{"articulatedInertia<" + std::to_string(N) + "> pa"};
+  for (int t = 0; t < kTrials; ++t) {
+    Mat6 IA;
+    double Uk[6 * N], Dinv[N * N], u[N], pA[6], c[6];
+    articulatedInputs<N>(IA, Uk, Dinv);
+    for (int k = 0; k < N; ++k) u[k] = 10.0 * U(rng);
+    for (int k = 0; k < 6; ++k) pA[k] = 10.0 * U(rng), c[k] = U(rng);
+    double Ia0[36], pa0[6], Ia1[36], pa1[6];
+    K::scalar::articulatedInertia<N>(IA.data(), pA, Uk, Dinv, u, c, Ia0, pa0);
+    K::simd128::articulatedInertia<N>(IA.data(), pA, Uk, Dinv, u, c, Ia1, pa1);
+    // The magnitudes of the terms (Eigen, dense): |IA| + |U| |D^-1| |U|^T and
+    // |pA| + |Ia| |c| + |U| |D^-1| |u|.
+    using M6N = kernels::Mat6N<N>;
+    const M6N Uabs = Eigen::Map<const M6N>(Uk).cwiseAbs();
+    const M6N Wabs = Uabs * Eigen::Map<const kernels::MatNN<N>>(Dinv).cwiseAbs();
+    const double sI = (IA.cwiseAbs() + Wabs * Uabs.transpose()).maxCoeff();
+    const double sp = (Eigen::Map<const Vec6>(pA).cwiseAbs() + Eigen::Map<const Mat6>(Ia0).cwiseAbs() *
+                       Eigen::Map<const Vec6>(c).cwiseAbs() + Wabs * Eigen::Map<const kernels::VecN<N>>(u).cwiseAbs())
+                          .maxCoeff();
+    wI.add(relErr(Ia1, Ia0, 36, sI));
+    wp.add(relErr(pa1, pa0, 6, sp));
+  }
+  wI.report();
+  wp.report();
+}
+
+void checkShift() {
+  Worst wI{"shiftToParent IAp"}, wp{"shiftToParent pAp"};
+  Worst wIa{"shiftToParent IAp (Ia from pass 2)"};
+  for (int t = 0; t < kTrials; ++t) {
+    // An exactly symmetric Ia, and one as articulatedInertia leaves it (symmetric to rounding).
+    Mat6 Ia = randomSpd(), IA;
+    double Uk[12], Dinv[4], u[2] = {U(rng), U(rng)}, pA[6], c[6], Ia2[36], pa[6];
+    for (int k = 0; k < 6; ++k) pA[k] = U(rng), c[k] = U(rng), pa[k] = 10.0 * U(rng);
+    articulatedInputs<2>(IA, Uk, Dinv);
+    double pa2[6];
+    K::scalar::articulatedInertia<2>(IA.data(), pA, Uk, Dinv, u, c, Ia2, pa2);
+    const Vec3 d(0.5 * U(rng), 0.5 * U(rng), 0.5 * U(rng));
+    const Mat6 IAp = randomSpd();
+    double p0[6], p1[6];
+    for (int k = 0; k < 6; ++k) p0[k] = p1[k] = U(rng);
+    Mat6 A0 = IAp, A1 = IAp;
+    K::scalar::shiftToParent(Ia.data(), pa, d, A0.data(), p0);
+    K::simd128::shiftToParent(Ia.data(), pa, d, A1.data(), p1);
+    wI.add(relErr(A1.data(), A0.data(), 36));
+    wp.add(relErr(p1, p0, 6));
+    A0 = A1 = IAp;
+    K::scalar::shiftToParent(Ia2, pa, d, A0.data(), p0);
+    K::simd128::shiftToParent(Ia2, pa, d, A1.data(), p1);
+    wIa.add(relErr(A1.data(), A0.data(), 36));
+  }
+  wI.report();
+  wp.report();
+  wIa.report();
+}
+
+}  // namespace
+
+int main() {
+  // The names the recursions call are the SIMD ones in this build.
+  const bool dispatched = &K::projectInertia<2, true> == &K::simd128::projectInertia<2, true> &&
+                          &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3> &&
+                          &K::shiftToParent == &K::simd128::shiftToParent;
+  std::printf("kernels::projectInertia, articulatedInertia, shiftToParent are the simd128 ones: %s\n",
+              dispatched ? "yes" : "NO");
+  if (!dispatched) ++failures;
+  checkProjection<1, true>();
+  checkProjection<2, true>();
+  checkProjection<3, true>();
+  checkProjection<1, false>();  // the general sizes aba and hybrid instantiate
+  checkProjection<2, false>();
+  checkProjection<3, false>();
+  checkProjection<4, false>();
+  checkProjection<5, false>();
+  checkProjection<6, false>();
+  checkArticulated<1>();
+  checkArticulated<2>();
+  checkArticulated<3>();
+  checkArticulated<4>();
+  checkArticulated<5>();
+  checkArticulated<6>();
+  checkShift();
+  std::printf("%s\n", failures == 0 ? "kernels_check: all kernels agree with the scalar path to 1e-13"
+                                    : "kernels_check: FAILED");
+  return failures == 0 ? 0 : 1;
+}
