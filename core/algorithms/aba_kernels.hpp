@@ -11,10 +11,10 @@
 // On column-major raw arrays (6 x 6 IA, 6 x N S and U, N x N D and Dinv, 6-vectors); the
 // projections are Eigen fixed-size products (AVX2/FMA packets with -march=x86-64-v3),
 // shiftToParent plain scalar code. These are kernels::scalar::*, the reference; a wasm build
-// with -msimd128 (__wasm_simd128__) calls instead the f64x2 versions of projectInertia,
-// articulatedInertia and shiftToParent in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm
-// SIMD packets), with the same signatures: kernels::projectInertia etc. name whichever the
-// build uses. Native builds use the scalar ones, unchanged.
+// with -msimd128 (__wasm_simd128__) calls instead the f64x2 versions of projectInertia and
+// articulatedInertia in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm SIMD packets), with
+// the same signatures: kernels::projectInertia etc. name whichever the build uses. Native
+// builds use the scalar ones, unchanged.
 #pragma once
 
 #include <Eigen/Core>
@@ -147,17 +147,16 @@ EIGEN_ALWAYS_INLINE void articulatedInertia(const double* IA, const double* pA, 
 }  // namespace scalar
 
 using scalar::shiftLinearToParent;
+using scalar::shiftToParent;
 #if defined(__wasm_simd128__)
 }  // namespace anthrodyn::kernels
 #include "core/algorithms/aba_kernels_simd128.hpp"
 namespace anthrodyn::kernels {
 using simd128::articulatedInertia;
 using simd128::projectInertia;
-using simd128::shiftToParent;
 #else
 using scalar::articulatedInertia;
 using scalar::projectInertia;
-using scalar::shiftToParent;
 #endif
 
 }  // namespace anthrodyn::kernels

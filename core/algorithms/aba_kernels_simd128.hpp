@@ -1,4 +1,4 @@
-// WebAssembly SIMD (128-bit, f64x2) versions of the pass-2 kernels of aba_kernels.hpp, for
+// WebAssembly SIMD (128-bit, f64x2) versions of the 6 x N pass-2 kernels of aba_kernels.hpp, for
 // builds with -msimd128 (issue 17): Eigen 3.4.0 has no wasm SIMD packets, so without these
 // the wasm build computes every 6 x N product one double at a time. Same signatures and
 // storage as the scalar versions (column-major raw arrays); aba_kernels.hpp picks these when
@@ -7,7 +7,10 @@
 //
 // A 6-vector (a column of IA, S, U) is three f64x2 lanes, rows (0,1), (2,3), (4,5): the
 // products of Table 7.1 become sums of columns scaled by splatted scalars (U_k = IA S_k =
-// sum_l IA_l S_lk), two rows per instruction. Internal header: included by aba_kernels.hpp only.
+// sum_l IA_l S_lk), two rows per instruction. shiftToParent stays scalar: a column-wise f64x2
+// version (X^T Ia X = (N^T X)^T, N = Ia X, with a 2 x 2-block transpose) was tried and ran
+// no faster than the nine cross products in a wasm micro-benchmark (0.8-1.0x), and lost the
+// exact symmetry of IA. Internal header: included by aba_kernels.hpp only.
 #pragma once
 
 #if !defined(__wasm_simd128__)
@@ -64,19 +67,6 @@ EIGEN_ALWAYS_INLINE double dot6(const double* a, const Col6& x) {
 EIGEN_ALWAYS_INLINE double dot3(const double* a, const Col6& x) {
   return sumLanes(wasm_f64x2_mul(wasm_v128_load(a), x.r[0])) + a[2] * wasm_f64x2_extract_lane(x.r[1], 0);
 }
-/// A 6 x 6 (six columns) transposed in place, 2 x 2 block by block: the block at block row
-/// bi, block column bj, transposed, becomes the block at (bj, bi).
-EIGEN_ALWAYS_INLINE void transpose6(Col6 m[6]) {
-  Col6 t[6];
-  for (int bj = 0; bj < 3; ++bj)
-    for (int bi = 0; bi < 3; ++bi) {
-      const v128_t x = m[2 * bj].r[bi], y = m[2 * bj + 1].r[bi];  // columns 2bj, 2bj + 1, rows 2bi, 2bi + 1
-      t[2 * bi].r[bj] = wasm_i64x2_shuffle(x, y, 0, 2);              // row 2bi: (m(2bi, 2bj), m(2bi, 2bj + 1))
-      t[2 * bi + 1].r[bj] = wasm_i64x2_shuffle(x, y, 1, 3);          // row 2bi + 1
-    }
-  for (int j = 0; j < 6; ++j) m[j] = t[j];
-}
-
 /// U = IA S and D = S^T U (RBDA Table 7.1), as kernels::scalar::projectInertia: column k of
 /// U = sum_l IA_l S_lk (l < 3 if Angular), D_ik = S_i . U_k.
 template <int N, bool Angular>
@@ -118,34 +108,6 @@ EIGEN_ALWAYS_INLINE void articulatedInertia(const double* IA, const double* pA, 
   Col6 Wu = scaled(W[0], u[0]);  // W u
   for (int k = 1; k < N; ++k) Wu = axpy(Wu, W[k], u[k]);
   store6(pa, (load6(pA) + Iac) + Wu);
-}
-
-/// IA_p += X^T Ia X, pA_p += X^T pa for the translation X = [1 0; -dx 1] (RBDA eq. 2.66 with
-/// E = 1), as kernels::scalar::shiftToParent, by columns: N = Ia X changes only columns 0..2,
-/// N_j = Ia_j - Ia(:, 3..5) (d x e_j); then X^T Ia X = (N^T X)^T (Ia symmetric), and N^T X
-/// is the same column operation on the columns of N^T = the 2 x 2-block transpose of N. The
-/// result is symmetric to rounding (the scalar version mirrors its upper triangle instead).
-EIGEN_ALWAYS_INLINE void shiftToParent(const double* Ia, const double* pa, const Vec3& d, double* IAp, double* pAp) {
-  const double d0 = d.x(), d1 = d.y(), d2 = d.z();
-  Col6 m[6];
-  for (int j = 0; j < 6; ++j) m[j] = load6(Ia + 6 * j);
-  auto columnOp = [&](Col6* x) {  // x <- x X: columns 0..2 only (d x e_0 = (0, d2, -d1), ...)
-    const Col6 x0 = axpy(axpy(x[0], x[4], -d2), x[5], d1);
-    const Col6 x1 = axpy(axpy(x[1], x[3], d2), x[5], -d0);
-    const Col6 x2 = axpy(axpy(x[2], x[3], -d1), x[4], d0);
-    x[0] = x0, x[1] = x1, x[2] = x2;
-  };
-  columnOp(m);     // N = Ia X
-  transpose6(m);   // N^T
-  columnOp(m);     // N^T X = X^T Ia X
-  for (int j = 0; j < 6; ++j) store6(IAp + 6 * j, load6(IAp + 6 * j) + m[j]);
-  const double f0 = pa[3], f1 = pa[4], f2 = pa[5];  // X^T pa = [n + d x f; f]
-  pAp[0] += pa[0] + d1 * f2 - d2 * f1;
-  pAp[1] += pa[1] + d2 * f0 - d0 * f2;
-  pAp[2] += pa[2] + d0 * f1 - d1 * f0;
-  pAp[3] += f0;
-  pAp[4] += f1;
-  pAp[5] += f2;
 }
 
 }  // namespace anthrodyn::kernels::simd128

@@ -6,15 +6,14 @@
 //   node build-wasm/wasm/anthrodyn_kernels_check.js
 //
 // Random inputs shaped like pass 2's (IA symmetric positive definite, D^-1 the inverse of
-// the D the projection gives, an Ia that came out of articulatedInertia), every kernel and
-// every joint size the recursions instantiate. Error of an output = max |simd - scalar| over
-// the array, relative to the size of what was summed: max |scalar| for the products (U, D,
-// the shifted IAp), and for the differences of Table 7.1 the magnitude of their terms,
-// max (|IA| + |U| |D^-1| |U|^T) for Ia, max (|pA| + |Ia| |c| + |U| |D^-1| |u|) for pa (Ia itself
-// can be all cancellation: S square and invertible gives Ia = 0 exactly, rounding noise in
-// both versions). Each must be <= 1e-13. An
-// angular S gets NaN in its unread rows 3..5: reading them would show. Exit status 1 on any
-// failure; one line per kernel with its worst error.
+// the D the projection gives), every SIMD kernel (shiftToParent has none) and every joint size
+// the recursions instantiate. Error of an output = max |simd - scalar| over the array,
+// relative to the size of what was summed: max |scalar| for the products U and D, and for
+// the differences of Table 7.1 the magnitude of their terms, max (|IA| + |U| |D^-1| |U|^T)
+// for Ia, max (|pA| + |Ia| |c| + |U| |D^-1| |u|) for pa (Ia itself can be all cancellation:
+// S square and invertible gives Ia = 0 exactly, rounding noise in both versions). Each must
+// be <= 1e-13. An angular S gets NaN in its unread rows 3..5: reading them would show. Exit
+// status 1 on any failure; one line per kernel with its worst error.
 #if !defined(__wasm_simd128__)
 #error "kernels_check.cpp checks the -msimd128 kernels: compile it with -msimd128"
 #endif
@@ -137,44 +136,13 @@ void checkArticulated() {
   wp.report();
 }
 
-void checkShift() {
-  Worst wI{"shiftToParent IAp"}, wp{"shiftToParent pAp"};
-  Worst wIa{"shiftToParent IAp (Ia from pass 2)"};
-  for (int t = 0; t < kTrials; ++t) {
-    // An exactly symmetric Ia, and one as articulatedInertia leaves it (symmetric to rounding).
-    Mat6 Ia = randomSpd(), IA;
-    double Uk[12], Dinv[4], u[2] = {U(rng), U(rng)}, pA[6], c[6], Ia2[36], pa[6];
-    for (int k = 0; k < 6; ++k) pA[k] = U(rng), c[k] = U(rng), pa[k] = 10.0 * U(rng);
-    articulatedInputs<2>(IA, Uk, Dinv);
-    double pa2[6];
-    K::scalar::articulatedInertia<2>(IA.data(), pA, Uk, Dinv, u, c, Ia2, pa2);
-    const Vec3 d(0.5 * U(rng), 0.5 * U(rng), 0.5 * U(rng));
-    const Mat6 IAp = randomSpd();
-    double p0[6], p1[6];
-    for (int k = 0; k < 6; ++k) p0[k] = p1[k] = U(rng);
-    Mat6 A0 = IAp, A1 = IAp;
-    K::scalar::shiftToParent(Ia.data(), pa, d, A0.data(), p0);
-    K::simd128::shiftToParent(Ia.data(), pa, d, A1.data(), p1);
-    wI.add(relErr(A1.data(), A0.data(), 36));
-    wp.add(relErr(p1, p0, 6));
-    A0 = A1 = IAp;
-    K::scalar::shiftToParent(Ia2, pa, d, A0.data(), p0);
-    K::simd128::shiftToParent(Ia2, pa, d, A1.data(), p1);
-    wIa.add(relErr(A1.data(), A0.data(), 36));
-  }
-  wI.report();
-  wp.report();
-  wIa.report();
-}
-
 }  // namespace
 
 int main() {
   // The names the recursions call are the SIMD ones in this build.
   const bool dispatched = &K::projectInertia<2, true> == &K::simd128::projectInertia<2, true> &&
-                          &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3> &&
-                          &K::shiftToParent == &K::simd128::shiftToParent;
-  std::printf("kernels::projectInertia, articulatedInertia, shiftToParent are the simd128 ones: %s\n",
+                          &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3>;
+  std::printf("kernels::projectInertia, articulatedInertia are the simd128 ones: %s\n",
               dispatched ? "yes" : "NO");
   if (!dispatched) ++failures;
   checkProjection<1, true>();
@@ -192,7 +160,6 @@ int main() {
   checkArticulated<4>();
   checkArticulated<5>();
   checkArticulated<6>();
-  checkShift();
   std::printf("%s\n", failures == 0 ? "kernels_check: all kernels agree with the scalar path to 1e-13"
                                     : "kernels_check: FAILED");
   return failures == 0 ? 0 : 1;
