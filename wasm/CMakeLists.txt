@@ -7,6 +7,13 @@
 # supported by Node >= 17 and every current browser), and every object that throws or
 # catches must use the same exception model. Core sources that need libraries missing
 # under Emscripten (tinyxml2: the URDF reader) are left out.
+#
+# ANTHRODYN_WASM_SIMD (default OFF; issue 17): compile the module and its core with
+# -msimd128 (128-bit WebAssembly SIMD: every current browser, Node >= 16), which turns on the
+# f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp. Off by default until a quiet
+# machine shows the gain: docs/benchmarks.md "WASM against native" has the numbers so far
+# (end to end within the noise of a loaded machine; the kernels alone faster). The web
+# tests (scripts/web.sh test) pass with it ON.
 
 file(GLOB_RECURSE _core_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/*.cpp)
 set(ANTHRODYN_WASM_CORE_SOURCES "")
@@ -20,7 +27,11 @@ foreach(_src IN LISTS _core_sources)
   endif()
 endforeach()
 
+option(ANTHRODYN_WASM_SIMD "Compile the WebAssembly module and its core with -msimd128" OFF)
 set(ANTHRODYN_WASM_FLAGS -fwasm-exceptions)
+if(ANTHRODYN_WASM_SIMD)
+  list(APPEND ANTHRODYN_WASM_FLAGS -msimd128)
+endif()
 
 # Header-only dependencies by include path, not by their imported targets: Debian's
 # nlohmann_json target exports -isystem /usr/include, which would put the host's glibc
@@ -68,8 +79,9 @@ target_link_options(anthrodyn_wasm PRIVATE
 # -fwasm-exceptions, no pthreads), as a plain Node program (ENVIRONMENT=node, not
 # MODULARIZE): `node anthrodyn_portable_bench.js [--quick]`. Not part of `all`.
 # anthrodyn_portable_bench_simd: the same with the core recompiled with -msimd128 (WASM
-# SIMD: LLVM auto-vectorisation; Eigen 3.4.0 has no WASM SIMD packet path), to see what
-# 128-bit SIMD buys; the module itself stays scalar.
+# SIMD: the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp, and LLVM's
+# auto-vectorisation elsewhere; Eigen 3.4.0 has no WASM SIMD packet path), to see what
+# 128-bit SIMD buys; the module itself stays scalar unless ANTHRODYN_WASM_SIMD=ON.
 # The repository's package.json says "type": "module"; this CommonJS program needs the
 # build directory to say otherwise (anthrodyn.mjs is an ES module by its suffix either way).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/package.json "{ \"type\": \"commonjs\" }\n")
