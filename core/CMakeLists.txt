@@ -27,3 +27,13 @@ if(TINYXML2_INCLUDE_DIR AND TINYXML2_LIBRARY AND NOT EMSCRIPTEN)
   target_include_directories(anthrodyn_core PRIVATE ${TINYXML2_INCLUDE_DIR})
   target_link_libraries(anthrodyn_core PUBLIC ${TINYXML2_LIBRARY})
 endif()
+if(ANTHRODYN_UNITY)
+  # Unity build (top-level option): the core's files compiled in batches of 8, so the Eigen and
+  # spatial-algebra templates they share are instantiated and optimised once per batch instead
+  # of once per file (measured: the core alone 5.0 -> 4.1 min on 2 cores, GCC 12, PCH on).
+  # Files whose file-local helpers share a name with another file's (kPi, kDeg, trimmed,
+  # quoted) are compiled on their own.
+  set_target_properties(anthrodyn_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  set_source_files_properties(mocap/savitzky_golay.cpp mocap/retarget.cpp io/bvh.cpp io/force_plates.cpp
+                              multibody/fold.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
