@@ -42,7 +42,6 @@ namespace anthrodyn {
 
 class RigidContactSolver {
  public:
-  RigidContactSolver() = default;
   explicit RigidContactSolver(const Model& reduced);
   /// Room for n contacts (allocates if more than before).
   void reserve(int n);
