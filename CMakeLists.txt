@@ -22,9 +22,6 @@ option(ANTHRODYN_BUILD_BENCH "Build Google Benchmark cases" ON)
 # tests/test_simulator.cpp with GCC 12). OFF gives the plain build (e.g. to check that every
 # file includes what it uses); with ccache set CCACHE_SLOPPINESS=pch_defines,time_macros.
 option(ANTHRODYN_PCH "Precompiled headers for the core and the tests" ON)
-# Unity build of the core library (core/CMakeLists.txt): faster from scratch (scripts/test.sh
-# turns it on), slower to rebuild after editing one file, so OFF for day-to-day work.
-option(ANTHRODYN_UNITY "Compile the core library as a unity build (batches of 8 files)" OFF)
 
 if(EMSCRIPTEN)
   set(ANTHRODYN_BUILD_TESTS OFF)

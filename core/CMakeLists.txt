@@ -27,17 +27,3 @@ if(TINYXML2_INCLUDE_DIR AND TINYXML2_LIBRARY AND NOT EMSCRIPTEN)
   target_include_directories(anthrodyn_core PRIVATE ${TINYXML2_INCLUDE_DIR})
   target_link_libraries(anthrodyn_core PUBLIC ${TINYXML2_LIBRARY})
 endif()
-if(ANTHRODYN_UNITY)
-  # Unity build (top-level option): the core's files compiled in batches of 8, so the Eigen and
-  # spatial-algebra templates they share are instantiated and optimised once per batch instead
-  # of once per file (measured: the core alone 5.0 -> 4.1 min on 2 cores, GCC 12, PCH on).
-  # Compiled on their own: files whose file-local names clash with another file's (kPi, kDeg,
-  # trimmed, quoted; human.cpp's X, Y, Z would shadow the names of later files, -Wshadow) and
-  # simulator.cpp (its Impl holds file-local types: GCC's -Wsubobject-linkage inside a batch).
-  # ANTHRODYN_CORE_OWN_TU is read by wasm/CMakeLists.txt for its copy of the core.
-  set_target_properties(anthrodyn_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  set(ANTHRODYN_CORE_OWN_TU mocap/savitzky_golay.cpp mocap/retarget.cpp io/bvh.cpp io/force_plates.cpp
-      multibody/fold.cpp human/human.cpp sim/simulator.cpp)
-  set_source_files_properties(${ANTHRODYN_CORE_OWN_TU} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-  set(ANTHRODYN_CORE_OWN_TU "${ANTHRODYN_CORE_OWN_TU}" PARENT_SCOPE)
-endif()

@@ -12,7 +12,7 @@ stage "setup"
 scripts/setup.sh
 
 stage "native build (Release)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DANTHRODYN_UNITY=ON >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$JOBS"
 
 stage "native tests"
@@ -29,7 +29,7 @@ ctest --test-dir build --output-on-failure -j"$JOBS"
 if [ "${ANTHRODYN_TEST_SANITIZE:-1}" = 1 ]; then
   stage "sanitizer build (clang, ASan + UBSan + fuzzer coverage)"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
-    -DANTHRODYN_FUZZ=ON -DANTHRODYN_BUILD_BENCH=OFF -DANTHRODYN_UNITY=ON >/dev/null
+    -DANTHRODYN_FUZZ=ON -DANTHRODYN_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$JOBS"
 
   stage "native tests under sanitizers"

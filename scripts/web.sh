@@ -30,7 +30,7 @@ build_wasm() {
     local json_dir
     json_dir=$(dirname "$(dpkg -L nlohmann-json3-dev | grep 'nlohmann_jsonConfig.cmake$' | head -1)")
     emcmake cmake -S . -B build-wasm -DCMAKE_BUILD_TYPE=Release \
-      -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" -DANTHRODYN_UNITY=ON >/dev/null
+      -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
   cmake --build build-wasm --target anthrodyn_wasm -j"$JOBS"
   mkdir -p web/wasm

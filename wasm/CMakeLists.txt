@@ -48,12 +48,6 @@ foreach(_dir IN LISTS _json_inc)
 endforeach()
 
 add_library(anthrodyn_core_wasm STATIC ${ANTHRODYN_WASM_CORE_SOURCES})
-if(ANTHRODYN_UNITY)  # as for the native core (core/CMakeLists.txt), with the same files on their own
-  set_target_properties(anthrodyn_core_wasm PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-  set(_own_files ${ANTHRODYN_CORE_OWN_TU})
-  list(TRANSFORM _own_files PREPEND ${PROJECT_SOURCE_DIR}/core/)
-  set_source_files_properties(${_own_files} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-endif()
 target_include_directories(anthrodyn_core_wasm PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(anthrodyn_core_wasm SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
 target_compile_options(anthrodyn_core_wasm PUBLIC ${ANTHRODYN_WASM_FLAGS})
