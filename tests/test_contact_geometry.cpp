@@ -23,7 +23,7 @@ using namespace anthrodyn;
 
 namespace {
 
-Mat3 randomRotation(std::mt19937& rng) {
+Mat3 gaussianRotation(std::mt19937& rng) {
   std::normal_distribution<double> N;
   return Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
 }
@@ -32,7 +32,7 @@ WorldShape randomEllipsoid(std::mt19937& rng, const Vec3& c) {
   std::uniform_real_distribution<double> U(0.04, 0.15);
   WorldShape s;
   s.c = c;
-  s.R = randomRotation(rng);
+  s.R = gaussianRotation(rng);
   s.a = Vec3(U(rng), U(rng), U(rng));
   return s;
 }
@@ -105,9 +105,19 @@ TEST(ContactGeometry, EllipsoidEllipsoidGapMatchesBruteForceDistance) {
     const WorldShape B = randomEllipsoid(rng, (A.a.maxCoeff() + 0.17) * dir);
     // Brute force: the closest pair of surface samples.
     const std::vector<Vec3> pa = surfaceSamples(A, 50, 100), pb = surfaceSamples(B, 50, 100);
+    // (Plain doubles: 25 million pairs a trial, and test code is built at -O0.)
+    std::vector<double> xb(3 * pb.size());
+    for (std::size_t j = 0; j < pb.size(); ++j) xb[3 * j] = pb[j].x(), xb[3 * j + 1] = pb[j].y(), xb[3 * j + 2] = pb[j].z();
     double d2 = HUGE_VAL;
-    for (const Vec3& x : pa)
-      for (const Vec3& y : pb) d2 = std::min(d2, (x - y).squaredNorm());
+    for (const Vec3& x : pa) {
+      const double x0 = x.x(), x1 = x.y(), x2 = x.z();
+      const double* y = xb.data();
+      for (std::size_t j = 0; j < pb.size(); ++j, y += 3) {
+        const double e0 = x0 - y[0], e1 = x1 - y[1], e2 = x2 - y[2];
+        const double q = e0 * e0 + e1 * e1 + e2 * e2;
+        if (q < d2) d2 = q;
+      }
+    }
     const double brute = std::sqrt(d2);
     ContactGeometry c;
     ASSERT_TRUE(shapeShapeContact(A, B, 1.0, c)) << trial;  // within the 1 m margin

@@ -203,7 +203,7 @@ TEST(Scenarios, SquatJumpTakesOffFliesLandsAndComesToRest) {
 #endif
   auto sim = makeScenario("squat-jump", 1);
   const Model& m = sim->model();
-  const double g = -m.gravity.z(), weight = m.totalMass() * g;
+  const double g = -m.gravity.z();
   Data d(m);
   double z_stand = 0.0, z_to = 0.0, vz_to = 0.0, apex = -HUGE_VAL, t_to = -1.0, t_land = -1.0, deepest = 0.0;
   int flight_steps = 0;
@@ -251,6 +251,7 @@ TEST(Scenarios, SquatJumpTakesOffFliesLandsAndComesToRest) {
   // At rest, standing again: kinetic energy of the residual sway (as `stand`, docs/contact.md)
   // under 1 J, both feet loaded, the ground carrying the weight, the CoM back at standing height.
   EXPECT_LT(sim->kineticEnergy(), 1.0);
+  const double weight = m.totalMass() * g;
   double fz = 0.0;
   for (const FootLoad& f : sim->footLoads()) {
     EXPECT_GT(f.force.z(), 0.2 * weight);
