@@ -11,6 +11,8 @@
 
 #include "tests/alloc_counter.hpp"
 
+namespace {  // every test of this file (closed at its end)
+
 namespace {
 using namespace anthrodyn;
 }  // namespace
@@ -18,7 +20,7 @@ using namespace anthrodyn;
 // The counters themselves must work, or a zero below would prove nothing.
 TEST(Allocation, CountersSeeAllocations) {
   const Counts c = countAllocations([] {
-    int* p = new int(3);
+    int* volatile p = new int(3);  // (volatile: a new/delete pair may otherwise be elided)
     delete p;
     VecX x(1000);  // Eigen: std::malloc
     x.setZero();

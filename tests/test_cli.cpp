@@ -47,12 +47,7 @@ struct ScratchCleanup : ::testing::Environment {
 };
 const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using anthrodyn::test::readText;
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 CliRun run(const std::string& args) {

@@ -17,11 +17,13 @@
 #include "core/sim/simulator.hpp"
 #include "tests/ground_spheres.hpp"
 #include "tests/lying_heap.hpp"
-#include "tests/alloc_counter.hpp"  // leaves its anonymous namespace open: closed at the end of this file
+#include "tests/alloc_counter.hpp"
+
+namespace {  // every test of this file (closed at its end)
 
 using namespace anthrodyn;
 
-constexpr double kG = 9.81;
+constexpr double kGravity = 9.81;
 
 /// A 2 kg box (0.3 x 0.2 x 0.1 m) on a free joint with a contact sphere of radius 2 cm at each
 /// bottom corner, the spheres just touching the ground z = 0.
@@ -32,7 +34,7 @@ std::unique_ptr<Simulator> restingBox(double mass, double& weight) {
                                       half.x() * half.x() + half.y() * half.y())
                                      .asDiagonal();
   m.addBody(-1, Joint::free(), Transform(), Inertia::fromMassComInertia(mass, Vec3::Zero(), Ic), "box", "root");
-  m.gravity = Vec3(0, 0, -kG);
+  m.gravity = Vec3(0, 0, -kGravity);
   auto sim = std::make_unique<Simulator>(m);
   const double r = 0.02;
   std::vector<Vec3> corners;
@@ -46,11 +48,11 @@ std::unique_ptr<Simulator> restingBox(double mass, double& weight) {
   VecX q = sim->model().neutral();
   q[2] = half.z();  // the spheres touch z = 0
   sim->setState(q, VecX::Zero(6));
-  weight = mass * kG;
+  weight = mass * kGravity;
   return sim;
 }
 
-double totalNormalForce(const Simulator& sim) {
+double totalVerticalForce(const Simulator& sim) {
   double fn = 0.0;
   for (int k = 0; k < sim.contactCount(); ++k) fn += sim.contacts()[k].force().z();
   return fn;
@@ -95,7 +97,7 @@ TEST(ContactStage, RestingBodyNormalForceIsItsWeight) {
       sim->setAlgorithm(alg);
       sim->step(1500);  // 1.5 s: the compliant bounce has died out
       ASSERT_EQ(sim->contactCount(), 4);
-      EXPECT_NEAR(totalNormalForce(*sim) / weight, 1.0, 1e-4) << algorithmName(alg) << " " << integratorName(integ);
+      EXPECT_NEAR(totalVerticalForce(*sim) / weight, 1.0, 1e-4) << algorithmName(alg) << " " << integratorName(integ);
       // At rest on four equal corners: every corner carries a quarter, no friction.
       for (int k = 0; k < 4; ++k) {
         const Contact& c = sim->contacts()[k];
@@ -122,7 +124,7 @@ TEST(ContactStage, GroundOffOrAboveTheBodyGivesNoContact) {
   sim->setGround(g);
   sim->step(10);
   EXPECT_EQ(sim->contactCount(), 0);
-  EXPECT_NEAR(sim->acceleration()[5], -kG, 1e-12);  // free fall (body z = world z here)
+  EXPECT_NEAR(sim->acceleration()[5], -kGravity, 1e-12);  // free fall (body z = world z here)
 }
 
 TEST(ContactStage, AbaAndLagrangeGiveTheSameContactForcesAtTheSameState) {
@@ -294,11 +296,11 @@ TEST(ContactPhysics, SlidingBlockStopsAfterCoulombDistance) {
       const double mu = 0.5, vs = CompliantParams{}.transition_velocity;
       double t_stop = 0.0, cone = 0.0, after = 0.0;
       const double x = slideDistance(model, mu, v0, t_stop, cone, after);
-      const double coulomb = v0 * v0 / (2.0 * mu * kG);
-      const double smooth = (v0 * std::sqrt(v0 * v0 + vs * vs) + vs * vs * std::asinh(v0 / vs)) / (2.0 * mu * kG);
+      const double coulomb = v0 * v0 / (2.0 * mu * kGravity);
+      const double smooth = (v0 * std::sqrt(v0 * v0 + vs * vs) + vs * vs * std::asinh(v0 / vs)) / (2.0 * mu * kGravity);
       std::printf("slide %s v0 %.1f: %.5f m in %.3f s; Coulomb %.5f m in %.3f s, smooth friction %.5f m; "
                   "0.1 s later %.2e m/s\n",
-                  contactModelName(model), v0, x, t_stop, coulomb, v0 / (mu * kG), smooth, after);
+                  contactModelName(model), v0, x, t_stop, coulomb, v0 / (mu * kGravity), smooth, after);
       ASSERT_GT(t_stop, 0.0);
       EXPECT_LE(cone, kConeTol);  // |f_t| <= mu f_n at every step
       if (model == ContactModel::Compliant) {
@@ -310,7 +312,7 @@ TEST(ContactPhysics, SlidingBlockStopsAfterCoulombDistance) {
         // and the semi-implicit step's own distance, x = sum h v_k+1 = v^2 / (2 mu g) - v h / 2
         // (0.5 % and 0.25 % short here), to 1e-3 (1e-5 seen).
         EXPECT_NEAR(x / coulomb, 1.0, 1e-2);
-        EXPECT_NEAR(t_stop / (v0 / (mu * kG)), 1.0, 1e-2);
+        EXPECT_NEAR(t_stop / (v0 / (mu * kGravity)), 1.0, 1e-2);
         const double h = 1e-3;  // restingBox: the Simulator's default step
         EXPECT_NEAR(x / (coulomb - 0.5 * v0 * h), 1.0, 1e-3);
         EXPECT_LT(after, 1e-9);  // and then it sticks (the smooth law would creep on)
@@ -387,7 +389,7 @@ TEST(ContactPhysics, InclineSticksBelowTheFrictionAngleAndSlidesAbove) {
       }
       EXPECT_LE(cone, kConeTol);
       const double a = (downhillSpeed(*sim, theta) - v1) / (sim->time() - t1);
-      const double predicted = kG * (std::sin(theta) - mu * std::cos(theta));
+      const double predicted = kGravity * (std::sin(theta) - mu * std::cos(theta));
       std::printf("incline %s theta %.2f mu %.2f: a = %.5f m/s^2, Coulomb %.5f\n", contactModelName(model), theta, mu, a,
                   predicted);
       // Rigid: Coulomb's law itself, within the rigid 1 %.
@@ -604,7 +606,7 @@ TEST(ContactPhysics, TwoHumansDroppedOnEachOtherPushEqualAndOpposite) {
       if (model == ContactModel::Rigid && step_force > 0.0) {
         // the per-step balance, relative to the step's largest contact impulse
         const Force e = rigidStepImbalance(*sim, dd, qk, vk, ck);
-        const double scale = h * std::max(step_force, M * kG);  // (rounding of h0 ~ 300 N s at small forces)
+        const double scale = h * std::max(step_force, M * kGravity);  // (rounding of h0 ~ 300 N s at small forces)
         step_p = std::max(step_p, e.tail<3>().norm() / scale);
         step_l = std::max(step_l, e.head<3>().norm() / scale);
       }
@@ -810,4 +812,4 @@ TEST(ContactPhysics, HundredHumansDroppedInAHeap) {
   }
 }
 
-}  // namespace (opened by tests/alloc_counter.hpp)
+}  // namespace

@@ -20,7 +20,8 @@ using namespace anthrodyn;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846, kDeg = kPi / 180.0;
+using anthrodyn::test::kDeg;
+using anthrodyn::test::kPi;
 
 /// A human standing on the right foot (flat, fixed on the floor z = 0) while the arms,
 /// the raised left leg, the trunk and the head move smoothly; the stance ankle sways by
@@ -129,7 +130,7 @@ BvhMotion stanceBvh(const Model& m, const Stance& s) {
   return parseBvh(io, "stance.bvh");
 }
 
-double rms(const MatX& x) { return std::sqrt(x.squaredNorm() / static_cast<double>(x.size())); }
+using anthrodyn::test::rms;
 
 /// Wrench [n about the origin; f] at the root of rnea(q, v, a) in the world (the external
 /// wrench those kinematics need).

@@ -13,7 +13,7 @@ using anthrodyn::test::relDiff;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using anthrodyn::test::kPi;
 
 Inertia box(double m, const Vec3& dims, const Vec3& c = Vec3::Zero()) {
   const double a = dims.x(), b = dims.y(), e = dims.z();

@@ -17,13 +17,15 @@
 #include "tests/util.hpp"
 #include "tests/alloc_counter.hpp"
 
+namespace {  // every test of this file (closed at its end)
+
 namespace {
 using namespace anthrodyn;
 }  // namespace
 
 TEST(LagrangeNoAlloc, CountersSeeAllocations) {
   const Counts c = countAllocations([] {
-    int* p = new int(3);
+    int* volatile p = new int(3);  // (volatile: a new/delete pair may otherwise be elided)
     delete p;
     VecX x(1000);
     x.setZero();
@@ -34,7 +36,7 @@ TEST(LagrangeNoAlloc, CountersSeeAllocations) {
 #endif
 }
 
-void expectNoAllocation(const Model& model, const char* what) {
+void expectLagrangeNoAllocation(const Model& model, const char* what) {
   std::mt19937 rng(7);
   const VecX q = model.randomConfiguration(rng);
   const VecX v = test::randomVector(rng, model.nv);
@@ -85,9 +87,9 @@ void expectNoAllocation(const Model& model, const char* what) {
 
 TEST(LagrangeNoAlloc, RandomTree) {
   std::mt19937 rng(3);
-  expectNoAllocation(makeRandomTree(rng, 24), "random tree");
+  expectLagrangeNoAllocation(makeRandomTree(rng, 24), "random tree");
 }
 
-TEST(LagrangeNoAlloc, Human) { expectNoAllocation(buildHuman(HumanParams{}), "human"); }
+TEST(LagrangeNoAlloc, Human) { expectLagrangeNoAllocation(buildHuman(HumanParams{}), "human"); }
 
 }  // namespace

@@ -24,7 +24,7 @@ using namespace anthrodyn;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using anthrodyn::test::kPi;
 
 /// A smooth controlled motion of the human: every joint DOF is driven by a PD law towards
 /// a posture inside its range, tuned per DOF to 1.5 Hz with damping ratio 0.5 on M_dd
@@ -90,7 +90,7 @@ Synthetic simulate(const Model& m, double seconds) {
   return s;
 }
 
-double rms(const MatX& x) { return std::sqrt(x.squaredNorm() / static_cast<double>(x.size())); }
+using anthrodyn::test::rms;
 
 }  // namespace
 

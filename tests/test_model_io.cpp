@@ -102,15 +102,10 @@ void expectRoundTrip(const Model& m, double inertia_ulps) {
   if (!massless) expectBitIdentical(m1, readModelJson(f1, "f1"));
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using anthrodyn::test::readText;
 
 // A valid minimal model; the error tests each break one thing in it.
-const char* kPendulum = R"({
+const char* kPendulumJson = R"({
   "format": "anthrodyn-model", "version": 1,
   "bodies": [
     {"name": "link", "parent": null,
@@ -129,12 +124,7 @@ void expectError(const std::string& text, std::initializer_list<const char*> par
   }
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
-}
+using anthrodyn::test::replaced;
 
 }  // namespace
 
@@ -190,7 +180,7 @@ TEST(ModelIo, PendulumFileMatchesAnalyticDynamics) {
 }
 
 TEST(ModelIo, MinimalModelReads) {
-  const Model m = readModelJson(kPendulum);
+  const Model m = readModelJson(kPendulumJson);
   EXPECT_EQ(m.nv, 1);
   EXPECT_EQ(m.dof_names[0], "hinge");
   EXPECT_EQ(m.gravity, Vec3(0, 0, -9.81));
@@ -198,19 +188,19 @@ TEST(ModelIo, MinimalModelReads) {
 }
 
 TEST(ModelIo, NonUnitAxesAreNormalised) {
-  const Model m = readModelJson(replaced(kPendulum, "[0, 1, 0]", "[0, 2, 0]"));
+  const Model m = readModelJson(replaced(kPendulumJson, "[0, 1, 0]", "[0, 2, 0]"));
   EXPECT_EQ(m.joints[0].axes[0], Vec3(0, 1, 0));
 }
 
 TEST(ModelIo, SequenceAndAxesAreEquivalent) {
-  const std::string a = replaced(kPendulum, R"("type": "revolute", "axis": [0, 1, 0])", R"("type": "euler", "sequence": "zxy")");
-  const std::string b = replaced(kPendulum, R"("type": "revolute", "axis": [0, 1, 0])",
+  const std::string a = replaced(kPendulumJson, R"("type": "revolute", "axis": [0, 1, 0])", R"("type": "euler", "sequence": "zxy")");
+  const std::string b = replaced(kPendulumJson, R"("type": "revolute", "axis": [0, 1, 0])",
                                  R"("type": "euler", "axes": [[0, 0, 1], [1, 0, 0], [0, 1, 0]])");
   expectBitIdentical(readModelJson(a), readModelJson(b));
 }
 
 TEST(ModelIo, BadInputNamesPathAndExpectation) {
-  const std::string P = kPendulum;
+  const std::string P = kPendulumJson;
   expectError("{\"format\": \"anthrodyn-model\",\n \"version\": 1,\n \"bodies\": [}", {"bad.json", "malformed JSON", "line 3", "column"});
   expectError(replaced(P, "\"revolute\"", "\"hinge\""), {"bodies[0].joint.type", "hinge", "must be one of"});
   expectError(replaced(P, "\"com\": [0, 0, -1]", "\"com\": [0, -1]"), {"bodies[0].com", "array of 3 numbers"});
@@ -244,7 +234,7 @@ TEST(ModelIo, BadInputNamesPathAndExpectation) {
 }
 
 TEST(ModelIo, DuplicateNamesAreRejected) {
-  std::string two = kPendulum;
+  std::string two = kPendulumJson;
   const std::string body = R"({"name": "link", "parent": "link",
      "joint": {"name": "hinge2", "type": "revolute", "axis": [0, 1, 0]},
      "mass": 1.0, "com": [0, 0, -1], "inertia": [[0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.001]]})";

@@ -12,6 +12,8 @@
 
 #include "tests/alloc_counter.hpp"
 
+namespace {  // every test of this file (closed at its end)
+
 using namespace anthrodyn;
 using anthrodyn::test::randomVector;
 using anthrodyn::test::relDiff;
@@ -160,4 +162,4 @@ TEST(PrescribedDynamics, Targets) {
   EXPECT_EQ(t.tau.norm() + t.qdd.norm(), 0.0);
 }
 
-}  // namespace (the anonymous namespace tests/alloc_counter.hpp leaves open)
+}  // namespace

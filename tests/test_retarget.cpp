@@ -15,7 +15,7 @@ using namespace anthrodyn;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using anthrodyn::test::kDeg;
 
 /// A smooth random human trajectory inside the joint limits: every DOF oscillates about
 /// the middle of its range with 40 % of the half-range (so no Euler joint nears gimbal

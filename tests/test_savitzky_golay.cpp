@@ -10,7 +10,7 @@ using namespace anthrodyn;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using anthrodyn::test::kPi;
 
 /// Two independent trees: a revolute pendulum body and a free body.
 Model twoBodies() {

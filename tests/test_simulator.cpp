@@ -14,9 +14,10 @@
 #include "core/sim/simulator.hpp"
 #include "tests/util.hpp"
 
-// Counts operator new AND malloc (Eigen's dynamic temporaries come from malloc). It leaves
-// an anonymous namespace open: closed at the end of this file.
+// Counts operator new AND malloc (Eigen's dynamic temporaries come from malloc).
 #include "tests/alloc_counter.hpp"
+
+namespace {  // every test of this file (closed at its end)
 
 using namespace anthrodyn;
 using anthrodyn::test::relDiff;
@@ -782,4 +783,4 @@ TEST(SimulatorControl, LockingUnderGravityConservesMomentum) {
   }
 }
 
-}  // namespace (the anonymous namespace tests/alloc_counter.hpp leaves open)
+}  // namespace

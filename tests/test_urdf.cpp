@@ -98,12 +98,7 @@ void expectUrdfError(const std::string& xml, std::initializer_list<const char*> 
   }
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto p = s.find(from);
-  EXPECT_NE(p, std::string::npos) << from;
-  if (p != std::string::npos) s.replace(p, from.size(), to);
-  return s;
-}
+using anthrodyn::test::replaced;
 
 /// Read options that keep one body per URDF link (no folding).
 UrdfReadOptions unfolded(bool floating_base = false) {

@@ -1,7 +1,12 @@
 #include "tests/util.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace anthrodyn::test {
@@ -40,5 +45,21 @@ std::string errorMessage(const std::function<void()>& f) {
   }
   return "(no error)";
 }
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+double rms(const MatX& x) { return std::sqrt(x.squaredNorm() / static_cast<double>(x.size())); }
 
 }  // namespace anthrodyn::test

@@ -19,5 +19,14 @@ std::vector<char> randomSubset(std::mt19937& rng, int n, int m);
 std::string sourcePath(const std::string& rel);
 /// The message of the std::invalid_argument f throws, or "(no error)".
 std::string errorMessage(const std::function<void()>& f);
+/// The whole file at path ("" if it cannot be read).
+std::string readText(const std::string& path);
+/// s with the first `from` replaced by `to` (a test failure if `from` is not in s).
+std::string replaced(std::string s, const std::string& from, const std::string& to);
+/// Root mean square of the entries.
+double rms(const MatX& x);
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDeg = kPi / 180.0;
 
 }  // namespace anthrodyn::test
