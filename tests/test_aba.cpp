@@ -115,6 +115,23 @@ TEST(Aba, MatchesCrbaOnHumanoidTrees) {
   }
 }
 
+// The 39-DOF human of buildHuman: its joint axes are coordinate axes of both signs (-y
+// flexes the hips, shoulders, elbows, wrists and ankles), so this runs the signed
+// coordinate-axis paths of Joint::rotateAxes (ABA) and Joint::calc (CRBA) against each other.
+TEST(Aba, MatchesCrbaOnTheHuman) {
+  const Model model = buildHuman(HumanParams{});
+  std::mt19937 rng(17);
+  Data d1(model), d2(model);
+  for (int trial = 0; trial < 5; ++trial) {
+    const VecX q = model.randomConfiguration(rng);
+    const VecX v = randomVector(rng, model.nv, 2.0);
+    const VecX tau = randomVector(rng, model.nv, 50.0);
+    const VecX a1 = aba(model, d1, q, v, tau);
+    const VecX a2 = forwardDynamicsCrba(model, d2, q, v, tau);
+    EXPECT_LT(relDiff(a1, a2), 1e-10) << "trial " << trial;
+  }
+}
+
 // Unsplit and split humanoids are the same mechanism: Euler "zxy" is a revolute z, x, y
 // chain and universal (y, x) a revolute y, x chain, with the massless links carrying no
 // inertia. Same limb angles, rates and accelerations must give the same limb torques

@@ -26,8 +26,8 @@ struct NamedJoint {
 
 Vec3 unit(double x, double y, double z) { return Vec3(x, y, z).normalized(); }
 
-// Every joint type, with both coordinate axes (the fast path in Joint::calc) and
-// general axes (the Rodrigues path).
+// Every joint type, with both coordinate axes, positive and negative (the fast path in
+// Joint::calc) and general axes (the Rodrigues path).
 std::vector<NamedJoint> allJoints() {
   return {
       {"fixed", Joint::fixed()},
@@ -35,9 +35,11 @@ std::vector<NamedJoint> allJoints() {
       {"revolute_general", Joint::revolute(unit(0.3, -0.5, 0.8))},
       {"prismatic", Joint::prismatic(unit(-0.2, 0.9, 0.4))},
       {"universal_yx", Joint::universal(Vec3::UnitY(), Vec3::UnitX())},
+      {"universal_negative", Joint::universal(-Vec3::UnitY(), -Vec3::UnitX())},  // the human's wrists, ankles
       {"universal_general", Joint::universal(unit(1, 2, 3), unit(-2, 0.5, 1))},
       {"euler_zxy", Joint::euler("zxy")},
       {"euler_zyz", Joint::euler("zyz")},
+      {"euler_signed", Joint::euler(-Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitX())},  // the human's right shoulder
       {"euler_general", Joint::euler(unit(1, 0.2, 0), unit(0.1, 1, 0.3), unit(-0.4, 0.2, 1))},
       {"spherical", Joint::spherical()},
       {"free", Joint::free()},

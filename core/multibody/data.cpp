@@ -28,7 +28,7 @@ Data::Data(const Model& model)
     const Joint& J = model.joints[i];
     ArticulatedJointCode& jc = joint_code[i];
     jc.rotational = J.rotationAxes() > 0;
-    for (int k = 0; k < J.rotationAxes(); ++k) jc.axis[k] = static_cast<signed char>(coordinateAxisIndex(J.axes[k]));
+    for (int k = 0; k < J.rotationAxes(); ++k) jc.axis[k] = static_cast<signed char>(signedCoordinateAxisCode(J.axes[k]));
     jc.tree_rotation = model.Xtree[i].E != Mat3::Identity();
   }
 }

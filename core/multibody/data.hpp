@@ -63,7 +63,7 @@ struct ArticulatedBody {  // (field order: pass 1's outputs first, then pass 2's
 /// Per-body constants of pass 1 of aba and hybridDynamics, taken from the Model when Data is
 /// built (as Data::groups is): what a joint's kinematics would otherwise test on every call.
 struct ArticulatedJointCode {
-  signed char axis[3] = {-1, -1, -1};  ///< coordinateAxisIndex of rotation axis k (-1: a general axis)
+  signed char axis[3] = {-1, -1, -1};  ///< signedCoordinateAxisCode of rotation axis k (-1: a general axis)
   bool rotational = false;             ///< revolute, universal or Euler: S from Joint::rotateAxes
   bool tree_rotation = false;          ///< Xtree's E is not the identity
 };

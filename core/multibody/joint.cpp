@@ -69,10 +69,12 @@ Mat3 se3Vinv(const Vec3& phi) {
   return Mat3::Identity() - 0.5 * P + c * P * P;
 }
 
-/// P <- P R(a, theta)^T. For a coordinate axis `ax` this mixes two columns of P
-/// (R about axis i has R_jj = R_kk = c, R_kj = -R_jk = s with j, k the cyclic successors).
+/// P <- P R(a, theta)^T. For a coordinate axis (ax = signedCoordinateAxisCode(a) >= 0) this
+/// mixes two columns of P (R about axis i has R_jj = R_kk = c, R_kj = -R_jk = s with j, k the
+/// cyclic successors; about -e_i, s changes sign).
 inline void postMultiplyRotationTranspose(Mat3& P, const Vec3& a, int ax, double c, double s) {
   if (ax >= 0) {
+    if (ax >= 3) s = -s, ax -= 3;
     const int j = (ax + 1) % 3, k = (ax + 2) % 3;
     const Vec3 Pj = P.col(j), Pk = P.col(k);
     P.col(j) = c * Pj - s * Pk;
@@ -280,8 +282,8 @@ void Joint::calc(const double* q, const double* qd, Transform& Xj, MatS& S, Vec6
       Mat3 P = Mat3::Identity();
       Vec3 s[3];
       for (int k = nv - 1; k >= 0; --k) {
-        const int ax = coordinateAxisIndex(axes[k]);
-        s[k] = ax >= 0 ? Vec3(P.col(ax)) : Vec3(P * axes[k]);
+        const int ax = signedCoordinateAxisCode(axes[k]);
+        s[k] = ax >= 3 ? Vec3(-P.col(ax - 3)) : ax >= 0 ? Vec3(P.col(ax)) : Vec3(P * axes[k]);
         double sk, ck;
         sinCos(q[k], sk, ck);
         postMultiplyRotationTranspose(P, axes[k], ax, ck, sk);

@@ -77,8 +77,9 @@ struct Joint {
   /// s[k] = axis k in F, the columns of the angular part of S in F, and replaces M with the
   /// child body's axes in F:
   ///     s[k] = M R(a_0, q_0) ... R(a_{k-1}, q_{k-1}) a_k,   M <- M R(a_0, q_0) ... R(a_{n-1}, q_{n-1}).
-  /// Rotations about coordinate axes mix two columns of M (no 3 x 3 product). `codes`, if
-  /// given, holds coordinateAxisIndex(axes[k]) (cached by the caller), else it is computed.
+  /// Rotations about coordinate axes, positive or negative, mix two columns of M (no 3 x 3
+  /// product). `codes`, if given, holds signedCoordinateAxisCode(axes[k]) (cached by the
+  /// caller), else it is computed.
   /// Equal to M transform(q).E^T and M Xj^T S of calc() up to rounding.
   EIGEN_ALWAYS_INLINE void rotateAxes(const double* q, Mat3& M, Vec3* s, const signed char* codes = nullptr) const;
 
@@ -104,6 +105,16 @@ inline int coordinateAxisIndex(const Vec3& a) {
   if (a.x() == 0.0 && a.y() == 1.0 && a.z() == 0.0) return 1;
   if (a.x() == 0.0 && a.y() == 0.0 && a.z() == 1.0) return 2;
   return -1;
+}
+
+/// coordinateAxisIndex extended to the negative axes: 0, 1, 2 for +x, +y, +z, 3, 4, 5 for
+/// -x, -y, -z (a rotation by theta about -e_i is one by -theta about e_i), else -1. The
+/// human's joints use both signs (its DOF table: -y flexes the hip, ...).
+inline int signedCoordinateAxisCode(const Vec3& a) {
+  const int i = coordinateAxisIndex(a);
+  if (i >= 0) return i;
+  const int j = coordinateAxisIndex(-a);
+  return j >= 0 ? j + 3 : -1;
 }
 
 /// Rotation by an angle (c = cos, s = sin) about the unit axis a (Rodrigues' formula:
@@ -138,7 +149,7 @@ EIGEN_ALWAYS_INLINE void Joint::rotateAxes(const double* q, Mat3& M, Vec3* s, co
   for (int k = 0; k < n; ++k) {
     double sk, ck;
     sinCos(q[k], sk, ck);
-    switch (codes ? codes[k] : coordinateAxisIndex(axes[k])) {
+    switch (codes ? codes[k] : signedCoordinateAxisCode(axes[k])) {
       case 0:
         s[k] = M.col(0);
         postMultiplyCoordinateRotation<1, 2>(M, ck, sk);
@@ -150,6 +161,18 @@ EIGEN_ALWAYS_INLINE void Joint::rotateAxes(const double* q, Mat3& M, Vec3* s, co
       case 2:
         s[k] = M.col(2);
         postMultiplyCoordinateRotation<0, 1>(M, ck, sk);
+        break;
+      case 3:  // -x: R(-e_i, q) = R(e_i, -q)
+        s[k] = -M.col(0);
+        postMultiplyCoordinateRotation<1, 2>(M, ck, -sk);
+        break;
+      case 4:
+        s[k] = -M.col(1);
+        postMultiplyCoordinateRotation<2, 0>(M, ck, -sk);
+        break;
+      case 5:
+        s[k] = -M.col(2);
+        postMultiplyCoordinateRotation<0, 1>(M, ck, -sk);
         break;
       default:
         s[k] = M * axes[k];
