@@ -10,8 +10,9 @@
 //
 // On column-major raw arrays (6 x 6 IA, 6 x N S and U, N x N D and Dinv, 6-vectors); the
 // projections are Eigen fixed-size products (AVX2/FMA packets with -march=x86-64-v3),
-// shiftToParent plain scalar code. These are kernels::scalar::*, the reference; a wasm build
-// with -msimd128 (__wasm_simd128__) calls instead the f64x2 versions of projectInertia and
+// shiftToParent plain scalar code with one vectorised 6 x 6 accumulation into the parent.
+// These are kernels::scalar::*, the reference; a wasm build with -msimd128 (__wasm_simd128__)
+// calls instead the f64x2 versions of projectInertia and
 // articulatedInertia in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm SIMD packets), with
 // the same signatures: kernels::projectInertia etc. name whichever the build uses. Native
 // builds use the scalar ones, unchanged.
@@ -40,8 +41,9 @@ namespace scalar {
 /// added to IAp, pAp (the rotation-free case of addTransformedInertiaToParent in
 /// spatial.hpp). Products with dx are cross products: column j of H is d x C_j, column j of
 /// G is d x (row j of B), (H dx^T)_ij = (d x row i of H)_j. The upper block is computed as
-/// its upper triangle and mirrored, so IAp stays exactly symmetric. One scalar version: nine
-/// cross products, which neither Eigen's packets nor f64x2 lanes shorten.
+/// its upper triangle and mirrored, so IAp stays exactly symmetric. The nine cross products are
+/// scalar (neither Eigen's packets nor f64x2 lanes shorten them); X^T Ia X is assembled in a
+/// local and added to IAp with Eigen's packets.
 inline void shiftToParent(const double* Ia, const double* pa, const Vec3& d, double* IAp, double* pAp) {
   const double d0 = d.x(), d1 = d.y(), d2 = d.z();
   double H[3][3], G[3][3];  // [column][row]
@@ -55,22 +57,20 @@ inline void shiftToParent(const double* Ia, const double* pa, const Vec3& d, dou
     G[j][1] = d2 * b0 - d0 * b2;
     G[j][2] = d0 * b1 - d1 * b0;
   }
+  // X^T Ia X in a local, column-major, then one vectorised IAp += (a scalar += per entry
+  // was a load, an add and a store for each of the 36: a third of this function).
+  alignas(32) double K[36];
   for (int i = 0; i < 3; ++i) {
     const double h0 = H[0][i], h1 = H[1][i], h2 = H[2][i];  // row i of H
     const double dh[3] = {d1 * h2 - d2 * h1, d2 * h0 - d0 * h2, d0 * h1 - d1 * h0};
-    for (int j = i; j < 3; ++j) {
-      const double x = Ia[6 * j + i] + G[j][i] + G[i][j] + dh[j];
-      IAp[6 * j + i] += x;
-      if (j != i) IAp[6 * i + j] += x;
-    }
+    for (int j = i; j < 3; ++j) K[6 * j + i] = K[6 * i + j] = Ia[6 * j + i] + G[j][i] + G[i][j] + dh[j];
   }
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      const double b = Ia[6 * (3 + j) + i] + H[j][i];
-      IAp[6 * (3 + j) + i] += b;                            // B + H
-      IAp[6 * i + 3 + j] += b;                              // its transpose
-      IAp[6 * (3 + j) + 3 + i] += Ia[6 * (3 + j) + 3 + i];  // C
+      K[6 * (3 + j) + i] = K[6 * i + 3 + j] = Ia[6 * (3 + j) + i] + H[j][i];  // B + H and its transpose
+      K[6 * (3 + j) + 3 + i] = Ia[6 * (3 + j) + 3 + i];                        // C
     }
+  Eigen::Map<Mat6>(IAp) += Eigen::Map<const Mat6, Eigen::Aligned32>(K);
   const double f0 = pa[3], f1 = pa[4], f2 = pa[5];
   pAp[0] += pa[0] + d1 * f2 - d2 * f1;
   pAp[1] += pa[1] + d2 * f0 - d0 * f2;
@@ -90,20 +90,18 @@ inline void shiftLinearToParent(const Mat3& L, const Vec3& n, const Vec3& f, con
     H[j][1] = d2 * L(0, j) - d0 * L(2, j);
     H[j][2] = d0 * L(1, j) - d1 * L(0, j);
   }
+  alignas(32) double K[36];  // X^T Ia X, then one vectorised IAp += (as shiftToParent)
   for (int i = 0; i < 3; ++i) {
     const double h0 = H[0][i], h1 = H[1][i], h2 = H[2][i];  // row i of H
     const double dh[3] = {d1 * h2 - d2 * h1, d2 * h0 - d0 * h2, d0 * h1 - d1 * h0};
-    for (int j = i; j < 3; ++j) {
-      IAp[6 * j + i] += dh[j];
-      if (j != i) IAp[6 * i + j] += dh[j];
-    }
+    for (int j = i; j < 3; ++j) K[6 * j + i] = K[6 * i + j] = dh[j];
   }
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i) {
-      IAp[6 * (3 + j) + i] += H[j][i];
-      IAp[6 * i + 3 + j] += H[j][i];
-      IAp[6 * (3 + j) + 3 + i] += L(i, j);
+      K[6 * (3 + j) + i] = K[6 * i + 3 + j] = H[j][i];
+      K[6 * (3 + j) + 3 + i] = L(i, j);
     }
+  Eigen::Map<Mat6>(IAp) += Eigen::Map<const Mat6, Eigen::Aligned32>(K);
   pAp[0] += n.x() + d1 * f.z() - d2 * f.y();
   pAp[1] += n.y() + d2 * f.x() - d0 * f.z();
   pAp[2] += n.z() + d0 * f.y() - d1 * f.x();
