@@ -43,31 +43,22 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
 /// IA = the rigid-body inertia I (body coordinates, about the body origin) in the body's
 /// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
 /// [Ibar'  [h']x; [h']x^T  m 1] with Ibar' = R Ibar R^T, h' = R h. Also returns Ibar', h'.
-/// Plain scalar code on the six unique entries of the symmetric Ibar and Ibar' (T = R Ibar,
-/// then the upper triangle of T R^T): GCC's vectorised version of the 3 x 3 products spent
-/// about half of its 200 instructions on shuffles and stack copies (callgrind, objdump).
-/// Every load comes before the first store: IA aliases nothing, but the compiler cannot know that.
-EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
-  const double* r = Rm.data();  // column-major: R(j, k) = r[j + 3 k]
-  const double* b = I.Ibar.data();
-  const double i00 = b[0], i01 = b[3], i02 = b[6], i11 = b[4], i12 = b[7], i22 = b[8];
-  double T[3][3];  // T[j][k] = (R Ibar)(j, k)
-  for (int j = 0; j < 3; ++j) {
-    const double r0 = r[j], r1 = r[j + 3], r2 = r[j + 6];
-    T[j][0] = r0 * i00 + r1 * i01 + r2 * i02;
-    T[j][1] = r0 * i01 + r1 * i11 + r2 * i12;
-    T[j][2] = r0 * i02 + r1 * i12 + r2 * i22;
-  }
-  double x[3][3];  // T R^T, symmetric: upper triangle, mirrored
+inline void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
+  // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
+  const Mat3 R = Rm;
+  const Mat3 Ibar = I.Ibar;
+  const double m = I.m;
+  h = mul(R, I.h);
+  Mat3 T;  // R Ibar
+  for (int j = 0; j < 3; ++j) T.col(j) = mul(R, Ibar.col(j));
+  double x[3][3];
   for (int j = 0; j < 3; ++j)
-    for (int k = j; k < 3; ++k) x[j][k] = x[k][j] = T[j][0] * r[k] + T[j][1] * r[k + 3] + T[j][2] * r[k + 6];
-  const double m = I.m, g0 = I.h.x(), g1 = I.h.y(), g2 = I.h.z();
-  const double hx = r[0] * g0 + r[3] * g1 + r[6] * g2, hy = r[1] * g0 + r[4] * g1 + r[7] * g2,
-               hz = r[2] * g0 + r[5] * g1 + r[8] * g2;
-  h = Vec3(hx, hy, hz);
+    for (int k = j; k < 3; ++k)  // T R^T, symmetric: upper triangle, mirrored
+      x[j][k] = x[k][j] = T(j, 0) * R(k, 0) + T(j, 1) * R(k, 1) + T(j, 2) * R(k, 2);
   double* a = IA.data();
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) Ib(j, k) = a[6 * k + j] = x[j][k];
+  const double hx = h.x(), hy = h.y(), hz = h.z();
   // [h]x (rows 0..2, columns 3..5) and its transpose (rows 3..5, columns 0..2)
   a[18] = 0.0, a[19] = hz, a[20] = -hy;
   a[24] = -hz, a[25] = 0.0, a[26] = hx;
