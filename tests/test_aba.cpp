@@ -96,31 +96,10 @@ TEST(Aba, RneaInvertsAba) {
   }
 }
 
-// The humanoid trees of the benchmark (Euler, universal and revolute joints about
-// coordinate axes: the fast paths of Joint::calc), and the split variant whose massless
-// link bodies make IA rank-deficient below the last link of each chain.
-TEST(Aba, MatchesCrbaOnHumanoidTrees) {
-  for (bool split : {false, true}) {
-    const Model model = makeHumanoidTree(split);
-    std::mt19937 rng(31);
-    Data d1(model), d2(model);
-    for (int trial = 0; trial < 5; ++trial) {
-      const VecX q = model.randomConfiguration(rng);
-      const VecX v = randomVector(rng, model.nv, 2.0);
-      const VecX tau = randomVector(rng, model.nv, 50.0);
-      const VecX a1 = aba(model, d1, q, v, tau);
-      const VecX a2 = forwardDynamicsCrba(model, d2, q, v, tau);
-      EXPECT_LT(relDiff(a1, a2), 1e-10) << (split ? "split" : "humanoid") << " trial " << trial;
-    }
-  }
-}
-
-// The 39-DOF human of buildHuman: its joint axes are coordinate axes of both signs (-y
-// flexes the hips, shoulders, elbows, wrists and ankles), so this runs the signed
-// coordinate-axis paths of Joint::rotateAxes (ABA) and Joint::calc (CRBA) against each other.
-TEST(Aba, MatchesCrbaOnTheHuman) {
-  const Model model = buildHuman(HumanParams{});
-  std::mt19937 rng(17);
+namespace {
+/// ABA against CRBA + a dense solve at five random states (seeded), to 1e-10 relative.
+void expectAbaMatchesCrba(const Model& model, unsigned seed, const char* what) {
+  std::mt19937 rng(seed);
   Data d1(model), d2(model);
   for (int trial = 0; trial < 5; ++trial) {
     const VecX q = model.randomConfiguration(rng);
@@ -128,9 +107,22 @@ TEST(Aba, MatchesCrbaOnTheHuman) {
     const VecX tau = randomVector(rng, model.nv, 50.0);
     const VecX a1 = aba(model, d1, q, v, tau);
     const VecX a2 = forwardDynamicsCrba(model, d2, q, v, tau);
-    EXPECT_LT(relDiff(a1, a2), 1e-10) << "trial " << trial;
+    EXPECT_LT(relDiff(a1, a2), 1e-10) << what << " trial " << trial;
   }
 }
+}  // namespace
+
+// The humanoid trees of the benchmark (Euler, universal and revolute joints about
+// coordinate axes: the fast paths of Joint::calc), and the split variant whose massless
+// link bodies make IA rank-deficient below the last link of each chain.
+TEST(Aba, MatchesCrbaOnHumanoidTrees) {
+  for (bool split : {false, true}) expectAbaMatchesCrba(makeHumanoidTree(split), 31, split ? "split" : "humanoid");
+}
+
+// The 39-DOF human of buildHuman: its joint axes are coordinate axes of both signs (-y
+// flexes the hips, shoulders, elbows, wrists and ankles), so this runs the signed
+// coordinate-axis paths of Joint::rotateAxes (ABA) and Joint::calc (CRBA) against each other.
+TEST(Aba, MatchesCrbaOnTheHuman) { expectAbaMatchesCrba(buildHuman(HumanParams{}), 17, "human"); }
 
 // Unsplit and split humanoids are the same mechanism: Euler "zxy" is a revolute z, x, y
 // chain and universal (y, x) a revolute y, x chain, with the massless links carrying no
