@@ -6,10 +6,10 @@ file(GLOB ANTHRODYN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t
 # engine, the CLI and the fuzz targets keep -O3 (README.md "Building by hand"). At -O0 the test
 # executable's own, unoptimised copies of Eigen templates (the linker keeps the first copy it
 # sees) slowed the engine's calls to them: Maximal.DriftStaysBelowMicrometreOverTenSeconds took
-# 64 s instead of 4. GCC and clang in ISO C++ mode do not contract a*b+c at any level, so -O1 test
+# 64 s instead of 2-4 s. GCC and clang in ISO C++ mode do not contract a*b+c at any level, so -O1 test
 # code computes the same bits as -O3. Sanitizer builds instrument the test code as well.
 set(ANTHRODYN_TEST_CODE_OPTIONS -O1)
-# The shared helpers are compiled once, not once per test executable (4 s each at -O3).
+# The shared helpers, and the host of the tests' precompiled header.
 add_library(anthrodyn_test_util STATIC ${CMAKE_CURRENT_SOURCE_DIR}/util.cpp)
 target_link_libraries(anthrodyn_test_util PUBLIC anthrodyn_core)
 target_include_directories(anthrodyn_test_util PUBLIC ${PROJECT_SOURCE_DIR})

@@ -13,9 +13,7 @@
 #pragma once
 
 #include <atomic>
-#include <cerrno>
-#include <cstdlib>
-#include <new>
+#include <cstdlib>  // (defines __GLIBC__)
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 #define ANTHRODYN_COUNT_MALLOC 1  // malloc & co. are interposed (not under ASan, which owns malloc)
