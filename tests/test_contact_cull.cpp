@@ -64,7 +64,9 @@ struct Human {
 
 // Bodies skipped by GroundCull::kinematics carry (with their subtrees) only ground shapes
 // whose exact ground test gives no contact; the computed bodies' poses and velocities are
-// those of the full forward kinematics bit for bit. The poses come close: some skipped
+// those of the same kinematics of every body (kinematicsAll) bit for bit (that one equals the
+// body-frame forwardKinematics to rounding: Kinematics.WorldPoseVelocityStepMatchesTheBodyFrameRecursion).
+// The poses come close: some skipped
 // body's nearest shape is within 1 cm of the ground.
 TEST(ContactCull, SkippedBodiesHaveNoGroundContact) {
   const Human h;
@@ -96,8 +98,8 @@ TEST(ContactCull, SkippedBodiesHaveNoGroundContact) {
       w.a = s.semi_axes;
       local.push_back(w);
     }
-    GroundCull cull(m, body, centre, radius, {});
-    Data culled(m), full(m);
+    GroundCull cull(m, body, centre, radius, {}), every(m, body, centre, radius, {});
+    Data culled(m), all(m), full(m);
     int skipped = 0, poses_with_contact_and_skip = 0;
     double nearest_skipped_gap = HUGE_VAL;
     for (int trial = 0; trial < 6000; ++trial) {
@@ -105,6 +107,7 @@ TEST(ContactCull, SkippedBodiesHaveNoGroundContact) {
       gatherState(r, q, test::randomVector(rng, h.full.nv), qr, vr);
       const Ground g = randomGround(rng);
       cull.kinematics(m, culled, qr, vr, g, false);
+      every.kinematicsAll(m, all, qr, vr);
       forwardKinematics(m, full, qr, vr);
       bool contact = false, skip = false;
       for (size_t k = 0; k < body.size(); ++k) {
@@ -126,8 +129,8 @@ TEST(ContactCull, SkippedBodiesHaveNoGroundContact) {
           skip = true;
           continue;
         }
-        ASSERT_TRUE(same(culled.X0[b].r, full.X0[b].r) && (culled.X0[b].E.array() == full.X0[b].E.array()).all());
-        ASSERT_TRUE((culled.v[b].array() == full.v[b].array()).all());
+        ASSERT_TRUE(same(culled.X0[b].r, all.X0[b].r) && (culled.X0[b].E.array() == all.X0[b].E.array()).all());
+        ASSERT_TRUE((culled.v[b].array() == all.v[b].array()).all());
       }
       if (contact && skip) ++poses_with_contact_and_skip;
     }

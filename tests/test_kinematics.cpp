@@ -1,6 +1,8 @@
 // Forward kinematics: velocities and accelerations against finite differences of poses.
 #include <gtest/gtest.h>
 
+#include "core/algorithms/world_kinematics.hpp"
+#include "core/human/human.hpp"
 #include "core/multibody/sample_models.hpp"
 #include "tests/util.hpp"
 
@@ -113,4 +115,38 @@ TEST(Kinematics, NeutralHumanoidFramesAreParallelToTheWorld) {
     EXPECT_LT((bodyRotationWorld(d, i) - Mat3::Identity()).norm(), 1e-15) << model.body_names[i];
   const int head = model.bodyIndex("head"), foot = model.bodyIndex("r_foot");
   EXPECT_GT(bodyPointWorld(d, head, Vec3::Zero()).z(), bodyPointWorld(d, foot, Vec3::Zero()).z());  // z up
+}
+
+// worldPoseVelocityStep (the contact stage's kinematics: world axes, two-column rotations for
+// coordinate axes) against the body-frame recursion bodyVelocityStep (Joint::calc, X0 = Xup
+// X0_p): the same poses and body velocities up to rounding, on random trees (every joint type,
+// general and coordinate axes, rotated Xtree) and the anthropometric human (signed axes), and
+// its world-axes outputs consistent with them.
+TEST(Kinematics, WorldPoseVelocityStepMatchesTheBodyFrameRecursion) {
+  std::mt19937 rng(17);
+  std::vector<Model> models;
+  for (int k = 0; k < 4; ++k) models.push_back(makeRandomTree(rng, 24, k % 2 == 0));
+  models.push_back(buildHuman(HumanParams{}));
+  int rotational = 0;
+  for (const Model& model : models) {
+    Data ref(model), d(model);
+    std::vector<WorldMotion> W(model.nbodies());
+    for (int i = 0; i < model.nbodies(); ++i) rotational += model.parent[i] >= 0 && d.joint_code[i].rotational;
+    for (int trial = 0; trial < 50; ++trial) {
+      const VecX q = model.randomConfiguration(rng), v = 3.0 * randomVector(rng, model.nv);
+      forwardKinematics(model, ref, q, v);
+      for (int i = 0; i < model.nbodies(); ++i) worldPoseVelocityStep(model, d, i, q, v, W.data());
+      for (int i = 0; i < model.nbodies(); ++i) {
+        const double scale = 1.0 + ref.X0[i].r.norm() + ref.v[i].norm();
+        EXPECT_LT((d.X0[i].E - ref.X0[i].E).cwiseAbs().maxCoeff(), 1e-14) << model.body_names[i];
+        EXPECT_LT((d.X0[i].r - ref.X0[i].r).cwiseAbs().maxCoeff(), 1e-14 * scale) << model.body_names[i];
+        EXPECT_LT((d.v[i] - ref.v[i]).cwiseAbs().maxCoeff(), 1e-13 * scale) << model.body_names[i];
+        EXPECT_LT((W[i].R - ref.X0[i].E.transpose()).cwiseAbs().maxCoeff(), 1e-14);
+        EXPECT_LT((W[i].r - ref.X0[i].r).cwiseAbs().maxCoeff(), 1e-14 * scale);
+        EXPECT_LT((W[i].w - bodyRotationWorld(ref, i) * ref.v[i].head<3>()).cwiseAbs().maxCoeff(), 1e-13 * scale);
+        EXPECT_LT((W[i].u - bodyRotationWorld(ref, i) * ref.v[i].tail<3>()).cwiseAbs().maxCoeff(), 1e-13 * scale);
+      }
+    }
+  }
+  EXPECT_GT(rotational, 40);  // most bodies take the world-axes route, not the fallback
 }

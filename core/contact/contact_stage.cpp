@@ -66,8 +66,7 @@ void ContactStage::clearRecord() {
 void ContactStage::kinematics(Data& data, const VecX& q, const VecX& v, const Ground& ground,
                               const ContactSettings& s, bool record, bool all) {
   if (all || segmentsOn(s) || !ground.enabled) {
-    forwardKinematics(r_->model, data, q, v);
-    cull_.reachAll();
+    cull_.kinematicsAll(r_->model, data, q, v);
   } else {
     cull_.kinematics(r_->model, data, q, v, ground, record);
   }

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/algorithms/kinematics.hpp"
+#include "core/algorithms/world_kinematics.hpp"
 
 namespace anthrodyn {
 
@@ -20,7 +20,8 @@ GroundCull::GroundCull(const Model& model, const std::vector<int>& body, const s
     : reach_(model.nbodies(), -HUGE_VAL),
       slides_(model.nbodies(), 0),
       kept_(model.nbodies(), 0),
-      reached_(model.nbodies(), 1) {
+      reached_(model.nbodies(), 1),
+      world_(model.nbodies()) {
   for (size_t k = 0; k < body.size(); ++k)
     reach_[body[k]] = std::max(reach_[body[k]], centre[k].norm() + radius[k]);
   for (int i = 0; i < model.nbodies(); ++i) {
@@ -56,8 +57,13 @@ void GroundCull::kinematics(const Model& model, Data& data, const VecX& q, const
     else  // the body origin, placed from the parent (Xj.r = 0): Xtree.r in the parent's coordinates
       need = !clear(g, data.X0[p].pointInverse(model.Xtree[i].r), reach_[i]);
     reached_[i] = need;
-    if (need) bodyVelocityStep(model, data, i, q, v);
+    if (need) worldPoseVelocityStep(model, data, i, q, v, world_.data());
   }
+}
+
+void GroundCull::kinematicsAll(const Model& model, Data& data, const VecX& q, const VecX& v) {
+  for (int i = 0; i < model.nbodies(); ++i) worldPoseVelocityStep(model, data, i, q, v, world_.data());
+  reachAll();
 }
 
 }  // namespace anthrodyn

@@ -18,6 +18,7 @@
 
 #include <vector>
 
+#include "core/algorithms/world_kinematics.hpp"
 #include "core/contact/ground.hpp"
 #include "core/multibody/data.hpp"
 
@@ -39,13 +40,15 @@ class GroundCull {
   GroundCull(const Model& model, const std::vector<int>& body, const std::vector<Vec3>& centre,
              const std::vector<double>& radius, const std::vector<char>& keep);
 
-  /// forwardKinematics(model, data, q, v) (bodyVelocityStep) of the bodies in order, skipping
+  /// The poses and velocities (data.X0, data.v: worldPoseVelocityStep) of the bodies in order, skipping
   /// every body whose subtree ball (about its origin, placed from its parent's pose) is clear
   /// of the ground, with its descendants, and every tree without ground shapes; with
   /// keep_too the `keep` bodies and their ancestors are computed whatever their ball.
   /// reached(i): body i was computed. No allocation.
   void kinematics(const Model& model, Data& data, const VecX& q, const VecX& v, const Ground& g, bool keep_too);
-  /// Every body counts as computed (the caller ran the full forwardKinematics).
+  /// The same for every body (none skipped). No allocation.
+  void kinematicsAll(const Model& model, Data& data, const VecX& q, const VecX& v);
+  /// Every body counts as computed (the caller computed every body's pose).
   void reachAll();
   bool reached(int i) const { return reached_[i] != 0; }
   /// The radius of body i's subtree ball (HUGE_VAL: a translating joint below; -HUGE_VAL: no
@@ -57,6 +60,7 @@ class GroundCull {
   std::vector<char> slides_;    ///< per body: its joint translates (prismatic, free)
   std::vector<char> kept_;      ///< per body: a keep body in its subtree
   std::vector<char> reached_;   ///< per body, last kinematics()
+  std::vector<WorldMotion> world_;  ///< per body: the poses and velocities in world axes
 };
 
 }  // namespace anthrodyn
