@@ -13,8 +13,12 @@ Vec3 WorldShape::halfExtent() const {
 
 ContactGeometry shapeGroundContact(const WorldShape& s, const Ground& g) {
   const Vec3& n = g.normal;
-  const Vec3 Qn = s.Q() * n;
-  const double h = std::sqrt(n.dot(Qn));
+  // Q n and h(n) = sqrt(n^T Q n) without forming Q = R diag(a^2) R^T: with m = R^T n (n in
+  // the shape's axes), Q n = R (a^2 m) and n^T Q n = m . (a^2 m).
+  const Vec3 m = s.R.transpose() * n;
+  const Vec3 a2m = s.a.cwiseAbs2().cwiseProduct(m);
+  const Vec3 Qn = s.R * a2m;
+  const double h = std::sqrt(m.dot(a2m));
   const Vec3 deepest = s.c - Qn / h;  // s(-n)
   const double phi = g.distance(deepest);
   ContactGeometry out;
