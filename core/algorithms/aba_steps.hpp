@@ -74,15 +74,14 @@ inline void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& I
 /// Pass 1 for body i (RBDA Table 7.1, first loop) in its tree-aligned frame; B is its scratch
 /// entry, P its parent's (nullptr for a tree root), code its Data::joint_code. Fills B.R, B.d
 /// (pose), B.S (6 x nv), B.n, B.angular, B.ball, B.v = v_p (moved to this origin) + S qd,
-/// B.c = c_J + v x vJ, B.IA = I_i and B.pA = v x* I v - f_ext. A root's frame is its own body
+/// B.c = c_J + v x vJ, B.IA = I_i and B.pA = v x* I v (externalForceStep subtracts f_ext). A root's frame is its own body
 /// frame (R = 1; S, v, c as the joint gives them), and B.a = the gravity offset a0 in it
 /// (pass 3 starts from it).
 ///   Revolute, universal, Euler joints: the axes come out of the rotation chain that gives
 ///   the pose (Joint::rotateAxes), S_k = [s_k; 0], c_J = sum_{k<l} qd_k qd_l s_k x s_l.
 ///   Other joints: Joint::calc in body coordinates, rotated to the root's axes.
 inline void velocityStep(const Model& model, const ArticulatedJointCode& code, ArticulatedBody& B,
-                         const ArticulatedBody* P, int i, const VecX& q, const VecX& v, const ExternalForces* fext,
-                         const Motion& a0) {
+                         const ArticulatedBody* P, int i, const VecX& q, const VecX& v, const Motion& a0) {
   const Joint& J = model.joints[i];
   const Transform& Xt = model.Xtree[i];
   const Inertia& I = model.inertia[i];
@@ -124,7 +123,6 @@ inline void velocityStep(const Model& model, const ArticulatedJointCode& code, A
     const Vec3 nI = mul(Ib, wi) + cross(h, vl), fI = I.m * vl - cross(h, wi);  // I v
     B.pA.head<3>() = cross(wi, nI) + cross(vl, fI);                             // v x* I v
     B.pA.tail<3>() = cross(wi, fI);
-    if (fext) B.pA -= rotated(B.R, (*fext)[i]);
     return;
   }
   Transform Xj;
@@ -155,8 +153,23 @@ inline void velocityStep(const Model& model, const ArticulatedJointCode& code, A
     Vec3 h;
     inertiaToAligned(I, B.R, B.IA, Ib, h);
   }
-  B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v - f_ext
-  if (fext) B.pA -= P ? rotated(B.R, (*fext)[i]) : (*fext)[i];
+  B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v (- f_ext: externalForceStep)
+}
+
+/// The rest of pass 1's pA = v x* I v - f_ext (RBDA Table 7.1) for the bodies [b, e) of a group
+/// (W[i - b]: body i, after velocityStep): each body's f_ext (body coordinates) in its aligned
+/// frame. Bodies whose force is exactly zero are skipped (most bodies of a scene with contacts:
+/// the rotation is ~50 instructions a body; a NaN is not zero, so it propagates).
+inline void externalForceStep(const Model& model, ArticulatedBody* W, int b, int e, const ExternalForces& fext) {
+  for (int i = b; i < e; ++i) {
+    const Force& f = fext[i];
+    if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0 && f[3] == 0.0 && f[4] == 0.0 && f[5] == 0.0) continue;
+    ArticulatedBody& B = W[i - b];
+    if (model.parent[i] >= 0)
+      B.pA -= rotated(B.R, f);
+    else
+      B.pA -= f;  // a root: its own body frame
+  }
 }
 
 /// D^-1 of the symmetric positive-definite joint-space inertia D = S^T IA S: Eigen's

@@ -29,7 +29,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
   // prescribed ones; B.col maps them back to the joint's columns.
   for (int i = b; i < e; ++i) {
     ArticulatedBody& B = W[i - b];
-    detail::velocityStep(model, data.joint_code[i], B, parentOf(i), i, q, v, fext, a0);
+    detail::velocityStep(model, data.joint_code[i], B, parentOf(i), i, q, v, a0);
     const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
     double S[36];
     int nf = 0, np = 0, colP[6];
@@ -50,6 +50,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     for (int k = 0; k < np; ++k) B.col[nf + k] = colP[k];
     B.n = nf;
   }
+  if (fext) detail::externalForceStep(model, W, b, e, *fext);
   // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.
   for (int i = e - 1; i >= b; --i) {
     ArticulatedBody& B = W[i - b];
