@@ -130,7 +130,8 @@ TEST(ContactCull, SkippedBodiesHaveNoGroundContact) {
           continue;
         }
         ASSERT_TRUE(same(culled.X0[b].r, all.X0[b].r) && (culled.X0[b].E.array() == all.X0[b].E.array()).all());
-        ASSERT_TRUE((culled.v[b].array() == all.v[b].array()).all());
+        const WorldMotion &wc = cull.world(b), &wa = every.world(b);
+        ASSERT_TRUE(same(wc.w, wa.w) && same(wc.u, wa.u) && same(wc.r, wa.r) && (wc.R.array() == wa.R.array()).all());
       }
       if (contact && skip) ++poses_with_contact_and_skip;
     }

@@ -119,9 +119,9 @@ TEST(Kinematics, NeutralHumanoidFramesAreParallelToTheWorld) {
 
 // worldPoseVelocityStep (the contact stage's kinematics: world axes, two-column rotations for
 // coordinate axes) against the body-frame recursion bodyVelocityStep (Joint::calc, X0 = Xup
-// X0_p): the same poses and body velocities up to rounding, on random trees (every joint type,
-// general and coordinate axes, rotated Xtree) and the anthropometric human (signed axes), and
-// its world-axes outputs consistent with them.
+// X0_p): the same poses, and world-axes velocities equal to the body-frame ones rotated to the
+// world, up to rounding, on random trees (every joint type, general and coordinate axes,
+// rotated Xtree) and the anthropometric human (signed axes).
 TEST(Kinematics, WorldPoseVelocityStepMatchesTheBodyFrameRecursion) {
   std::mt19937 rng(17);
   std::vector<Model> models;
@@ -140,7 +140,6 @@ TEST(Kinematics, WorldPoseVelocityStepMatchesTheBodyFrameRecursion) {
         const double scale = 1.0 + ref.X0[i].r.norm() + ref.v[i].norm();
         EXPECT_LT((d.X0[i].E - ref.X0[i].E).cwiseAbs().maxCoeff(), 1e-14) << model.body_names[i];
         EXPECT_LT((d.X0[i].r - ref.X0[i].r).cwiseAbs().maxCoeff(), 1e-14 * scale) << model.body_names[i];
-        EXPECT_LT((d.v[i] - ref.v[i]).cwiseAbs().maxCoeff(), 1e-13 * scale) << model.body_names[i];
         EXPECT_LT((W[i].R - ref.X0[i].E.transpose()).cwiseAbs().maxCoeff(), 1e-14);
         EXPECT_LT((W[i].r - ref.X0[i].r).cwiseAbs().maxCoeff(), 1e-14 * scale);
         EXPECT_LT((W[i].w - bodyRotationWorld(ref, i) * ref.v[i].head<3>()).cwiseAbs().maxCoeff(), 1e-13 * scale);

@@ -1,40 +1,52 @@
 #include "core/algorithms/world_kinematics.hpp"
 
-#include "core/algorithms/kinematics.hpp"
-
 namespace anthrodyn {
 
 void worldPoseVelocityStep(const Model& model, Data& data, int i, const VecX& q, const VecX& v, WorldMotion* W) {
   const int p = model.parent[i];
   const ArticulatedJointCode& code = data.joint_code[i];
+  const Transform& Xt = model.Xtree[i];
+  const Joint& J = model.joints[i];
+  const double* qi = q.data() + model.idx_q[i];
+  const double* qdi = v.data() + model.idx_v[i];
   WorldMotion& B = W[i];
+  Transform& X0 = data.X0[i];
   if (p >= 0 && code.rotational) {
     const WorldMotion& P = W[p];
-    const Transform& Xt = model.Xtree[i];
-    const Joint& J = model.joints[i];
-    const double* qdi = v.data() + model.idx_v[i];
-    Mat3 R = code.tree_rotation ? Mat3(P.R * Xt.E.transpose()) : P.R;  // the joint frame's axes
+    if (code.tree_rotation)
+      B.R.noalias() = P.R * Xt.E.transpose();  // the joint frame's axes, rotated below
+    else
+      B.R = P.R;
     Vec3 s[3];
-    J.rotateAxes(q.data() + model.idx_q[i], R, s, code.axis);
+    J.rotateAxes(qi, B.R, s, code.axis);
     const Vec3 d = P.R * Xt.r;
-    Vec3 w = P.w;
-    for (int k = 0; k < J.nv; ++k) w += qdi[k] * s[k];
-    B.R = R;
+    B.w = P.w;
+    for (int k = 0; k < J.nv; ++k) B.w += qdi[k] * s[k];
     B.r = P.r + d;
-    B.w = w;
     B.u = P.u + P.w.cross(d);
-    Transform& X0 = data.X0[i];
-    X0.E = R.transpose();
+    X0.E = B.R.transpose();
     X0.r = B.r;
-    data.v[i] << X0.E * B.w, X0.E * B.u;
     return;
   }
-  bodyVelocityStep(model, data, i, q, v);
-  const Transform& X0 = data.X0[i];
+  // Any other joint: Joint::calc in body coordinates (RBDA Table 4.1 / 5.1's first loop).
+  Transform Xj;
+  MatS S;
+  Motion cJ, vJ;
+  J.calc(qi, qdi, Xj, S, cJ, vJ);
+  const Transform Xup = Xj * Xt;
+  Motion vb = vJ;  // body coordinates
+  if (p < 0) {
+    X0 = Xup;
+  } else {
+    const WorldMotion& P = W[p];
+    const Transform Xp(P.R.transpose(), P.r);
+    X0 = Xup * Xp;
+    vb += Xup.apply(spatial(Xp.E * P.w, Xp.E * P.u));  // v_i = Xup v_p + vJ
+  }
   B.R = X0.E.transpose();
   B.r = X0.r;
-  B.w = B.R * data.v[i].head<3>();
-  B.u = B.R * data.v[i].tail<3>();
+  B.w = B.R * vb.head<3>();
+  B.u = B.R * vb.tail<3>();
 }
 
 }  // namespace anthrodyn

@@ -10,11 +10,10 @@
 //     d   = R_p Xtree.r,  r_i = r_p + d
 //     w_i = w_p + sum_k qd_k s_k,  s_k = axis k in world axes
 //     u_i = u_p + w_p x d
-//   other joints (free, prismatic, spherical): bodyVelocityStep (Joint::calc), then R, r, w, u
-//   from data.X0[i] and data.v[i].
-// data.X0[i] = (R_i^T, r_i) and data.v[i] = [R_i^T w_i; R_i^T u_i] (body coordinates) are
-// written as bodyVelocityStep writes them, equal up to rounding (tests/test_kinematics.cpp); the
-// other Data fields are left alone.
+//   other joints (free, prismatic, spherical): Joint::calc in body coordinates, X0_i = Xup X0_p,
+//   v_i = Xup v_p + vJ (RBDA Table 5.1's first loop), then R, r, w, u from them.
+// data.X0[i] = (R_i^T, r_i) is written as forwardKinematics writes it, equal up to rounding
+// (tests/test_kinematics.cpp); no other Data field is written (the body velocity is W's only).
 #pragma once
 
 #include "core/multibody/data.hpp"
@@ -29,8 +28,8 @@ struct WorldMotion {
   Vec3 u = Vec3::Zero();      ///< velocity of the point at the body origin [m/s]
 };
 
-/// Body i's WorldMotion into W[i] and its data.X0[i], data.v[i], from its parent's W[p] (and
-/// data.X0[p], data.v[p]), which must be current. W: nbodies entries. No allocation.
+/// Body i's WorldMotion into W[i] and its pose into data.X0[i], from its parent's W[p], which
+/// must be current. W: nbodies entries. No allocation.
 void worldPoseVelocityStep(const Model& model, Data& data, int i, const VecX& q, const VecX& v, WorldMotion* W);
 
 }  // namespace anthrodyn

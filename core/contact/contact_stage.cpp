@@ -137,19 +137,24 @@ int ContactStage::segmentContacts(const ContactSettings& s, std::vector<Contact>
   return n;
 }
 
+Vec3 ContactStage::pointVelocity(int rbody, const Vec3& p) const {
+  const WorldMotion& B = cull_.world(rbody);
+  return B.u + B.w.cross(p - B.r);
+}
+
 void ContactStage::forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out,
                           int n, ExternalForces& fext, bool record) const {
   for (int k = 0; k < n; ++k) {
     Contact& c = out[k];
     const int ra = placed_[c.shape].rbody;
     const Vec3 pa = data.X0[ra].point(c.point);  // the contact point in A's (reduced) body
-    Vec3 v_rel = bodyPointVelocityWorld(data, ra, pa);
+    Vec3 v_rel = pointVelocity(ra, c.point);
     int rb = -1;
     Vec3 pb = Vec3::Zero();
     if (c.other_shape >= 0) {
       rb = placed_[c.other_shape].rbody;
       pb = data.X0[rb].point(c.point);
-      v_rel -= bodyPointVelocityWorld(data, rb, pb);
+      v_rel -= pointVelocity(rb, c.point);
     }
     const double mu = c.other_shape >= 0 ? s.friction : g.friction;
     const CompliantForce f = compliantContactForce(s.compliant, mu, c.depth, c.normal, v_rel);

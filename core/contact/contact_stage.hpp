@@ -127,6 +127,8 @@ class ContactStage {
   int collide(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, bool record);
   int groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed, bool record);
   int segmentContacts(const ContactSettings& s, std::vector<Contact>& out, int n);
+  /// The world velocity of the point p (world) moving with reduced body rbody (kinematics()).
+  Vec3 pointVelocity(int rbody, const Vec3& p) const;
   void forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, int n,
               ExternalForces& fext, bool record) const;
   void footLoads(const Ground& g);

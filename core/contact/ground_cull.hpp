@@ -40,7 +40,7 @@ class GroundCull {
   GroundCull(const Model& model, const std::vector<int>& body, const std::vector<Vec3>& centre,
              const std::vector<double>& radius, const std::vector<char>& keep);
 
-  /// The poses and velocities (data.X0, data.v: worldPoseVelocityStep) of the bodies in order, skipping
+  /// The poses (data.X0) and world velocities (world(i); worldPoseVelocityStep) of the bodies in order, skipping
   /// every body whose subtree ball (about its origin, placed from its parent's pose) is clear
   /// of the ground, with its descendants, and every tree without ground shapes; with
   /// keep_too the `keep` bodies and their ancestors are computed whatever their ball.
@@ -51,6 +51,8 @@ class GroundCull {
   /// Every body counts as computed (the caller computed every body's pose).
   void reachAll();
   bool reached(int i) const { return reached_[i] != 0; }
+  /// Body i's pose and velocity in world axes from the last kinematics (if reached).
+  const WorldMotion& world(int i) const { return world_[i]; }
   /// The radius of body i's subtree ball (HUGE_VAL: a translating joint below; -HUGE_VAL: no
   /// ground shape in the subtree).
   double reach(int i) const { return reach_[i]; }
