@@ -75,9 +75,9 @@ class ContactStage {
   /// Is there anything to collide under these settings?
   bool active(const Ground& g, const ContactSettings& s) const;
 
-  /// The kinematics apply() needs at the reduced state (q, v), into data: the poses and
-  /// velocities (data.X0, data.v; worldPoseVelocityStep, world_kinematics.hpp -- the other Data
-  /// fields are not written) of every body of the reduced model if all or segment contacts are
+  /// The kinematics apply() needs at the reduced state (q, v): the poses into data.X0 and the
+  /// world velocities into the stage (worldPoseVelocityStep, world_kinematics.hpp; no other Data
+  /// field is written) of every body of the reduced model if all or segment contacts are
   /// on; else only of the bodies whose ground shapes (or descendants') can reach the ground
   /// (GroundCull), plus the feet and their ancestors if record. The other bodies' entries in
   /// data are left as they were. No allocation.
