@@ -13,13 +13,17 @@ Vec3 WorldShape::halfExtent() const {
 
 ContactGeometry shapeGroundContact(const WorldShape& s, const Ground& g) {
   const Vec3& n = g.normal;
-  // Q n and h(n) = sqrt(n^T Q n) without forming Q = R diag(a^2) R^T: with m = R^T n (n in
-  // the shape's axes), Q n = R (a^2 m) and n^T Q n = m . (a^2 m).
-  const Vec3 m = s.R.transpose() * n;
-  const Vec3 a2m = s.a.cwiseAbs2().cwiseProduct(m);
-  const Vec3 Qn = s.R * a2m;
-  const double h = std::sqrt(m.dot(a2m));
-  const Vec3 deepest = s.c - Qn / h;  // s(-n)
+  Vec3 deepest;  // s(-n)
+  if (s.a.x() == s.a.y() && s.a.y() == s.a.z()) {
+    deepest = s.c - std::abs(s.a.x()) * n;  // a sphere: Q n / h(n) = |a| n (the feet's contact spheres)
+  } else {
+    // Q n and h(n) = sqrt(n^T Q n) without forming Q = R diag(a^2) R^T: with m = R^T n (n in
+    // the shape's axes), Q n = R (a^2 m) and n^T Q n = m . (a^2 m).
+    const Vec3 m = s.R.transpose() * n;
+    const Vec3 a2m = s.a.cwiseAbs2().cwiseProduct(m);
+    const Vec3 Qn = s.R * a2m;
+    deepest = s.c - Qn / std::sqrt(m.dot(a2m));
+  }
   const double phi = g.distance(deepest);
   ContactGeometry out;
   out.depth = -phi;

@@ -18,6 +18,7 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     placed_[k].rbody = r.body[s.body];
     placed_[k].center = X.pointInverse(s.center);
     placed_[k].axes = X.E.transpose() * s.axes;
+    placed_[k].sphere = s.semi_axes.x() == s.semi_axes.y() && s.semi_axes.y() == s.semi_axes.z();
     if (s.ground) ground_shapes_.push_back(static_cast<int>(k));
     if (s.segments) segment_shapes_.push_back(static_cast<int>(k));
   }
@@ -76,7 +77,7 @@ void ContactStage::placeShape(const Data& data, int k, const Vec3& centre) {
   const Placed& p = placed_[k];
   WorldShape& w = world_[k];
   w.c = centre;
-  w.R = data.X0[p.rbody].E.transpose() * p.axes;  // X0 = body_X_world
+  if (!p.sphere) w.R = data.X0[p.rbody].E.transpose() * p.axes;  // X0 = body_X_world
   w.a = shapes_->shapes[k].semi_axes;
 }
 

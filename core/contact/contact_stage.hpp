@@ -120,6 +120,7 @@ class ContactStage {
     Mat3 axes;             ///< in the reduced body's coordinates
     double radius = 0.0;   ///< the largest semi-axis: the shape's bounding sphere about its centre
     bool foot = false;     ///< a ground shape of a foot (footLoads reads its world shape)
+    bool sphere = false;   ///< equal semi-axes: its world axes are any rotation (kept the identity)
   };
   bool segmentsOn(const ContactSettings& s) const { return filter_ && (s.self_collision || s.body_collision); }
   void placeShapes(const Data& data);
