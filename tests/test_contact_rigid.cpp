@@ -334,7 +334,7 @@ TEST(RigidContact, DriftProjectionLiftsADeepBodyToTheSlopWithoutVelocity) {
 TEST(RigidContact, RestitutionGivesTheReboundRatioAndNeverAddsEnergy) {
   // A vertical drop (no spin: semi-implicit Euler's free flight then loses energy every step,
   // -m g^2 h^2 / 2, so any gain is the contact's).
-  for (double e : {0.0, 0.5, 0.9}) {
+  for (double e : {0.0, 0.5, 0.9, 1.0}) {
     auto sim = rigidBall(1.0, 0.8, e);
     place(*sim, Vec3(0, 0, 0.6), kUpright, Vec6::Zero());
     double v_impact = 0.0, v_rebound = -HUGE_VAL, z_contact = 0.0;

@@ -60,8 +60,10 @@ const PgsStats& RigidContactSolver::solve(const Model& model, const VecX& q, con
   forwardKinematics(model, kin_, q, v_free);
   contactVelocities(kin_, frames_, n_, w0_);
   for (int k = 0; k < n_; ++k) {
+    // Newton's impact law on the approach, the step's own free velocity change kept (rigid_step.hpp):
+    // w_n+ >= -e w_n- + (w0_n - w_n-) when approaching, never below 0
     const double wn = wminus_[3 * k];
-    b_[k] = wn < 0.0 ? -e_[k] * wn : 0.0;  // Newton: v_n+ >= -e v_n- when approaching
+    b_[k] = wn < 0.0 ? std::max(0.0, w0_[3 * k] - (1.0 + e_[k]) * wn) : 0.0;
   }
   stats_ = projectedGaussSeidel(G_, w0_, b_, mu_, n_, p.max_iterations, p.tolerance, lambda_);
   return stats_;

@@ -9,8 +9,9 @@
 //   delassus     G = J M^-1 J^T by test impulses through the caller's response, or
 //                delassusArticulated: O(N) per column from ABA's (or, with prescribed DOFs, hybrid
 //                dynamics') factorisation (delassus.hpp)
-//   solve        w0 = J v*, normal targets b_n = -e w-_n for an approaching contact (w-_n < 0),
-//                0 otherwise (Newton restitution; e = 0: a plastic impact), projected
+//   solve        w0 = J v*, normal targets b_n = max(0, -e w-_n + (w0_n - w-_n)) for an approaching
+//                contact (w-_n < 0), 0 otherwise (Newton restitution on the approach, the step's
+//                free velocity change kept, so e = 1 adds no energy; e = 0: a plastic impact), projected
 //                Gauss-Seidel over the cones (pgs.hpp) -> lambda; v+ = v* + M^-1 J^T lambda
 //                is what the caller's forward dynamics gives with lambda / h added as forces
 //   projection   drift: the depth predicted after the step, d+ = d - h w+_n, above the slop
