@@ -4,7 +4,10 @@
 // same run, interleaved measurement by measurement so that both see the same machine load.
 //
 //   node tests/web/perf.mjs [--before DIR] [--high] [--humans 1,10,100] [--quick] [--json FILE]
-//                           [--only physics,app,frame,latency]
+//                           [--only physics,app,frame,latency] [--scenario NAME]
+//
+// --scenario NAME: the worker runs that preset (e.g. stand: joints held by angle control on the
+// ground) for the n humans before the settings below (worker builds only).
 //
 // --high: also this build with ?quality=high (the GPU look: MSAA, physically based shading,
 // finer ellipsoids) for the app, frame and latency measurements; on a software renderer
@@ -31,7 +34,8 @@ import { parseArgs } from 'node:util';
 import { start } from './browser/helpers.mjs';
 import { serve } from './static-server.mjs';
 
-const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' } } });
+const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' }, scenario: { type: 'string' } } });
+const SCENARIO = opts.scenario ?? null;
 const ONLY = new Set((opts.only ?? 'physics,app,frame,latency').split(','));
 const QUICK = !!opts.quick;
 const HUMANS = (opts.humans ?? (QUICK ? '1,10' : '1,10,100')).split(',').map(Number);
@@ -66,13 +70,14 @@ async function open(build) {
 
 /// A fresh scene of n standing humans with the app's settings and this integrator.
 async function scene(p, n, integrator) {
-  await p.page.evaluate(async ({ n, integrator, kind }) => {
+  await p.page.evaluate(async ({ n, integrator, kind, scenario }) => {
     const a = window.anthrodyn, app = a.app;
     const hs = Array.from({ length: n }, () => ({}));
     a.play(false);
     if (kind === 'worker') {
       const b = a.bridge;
       await b.callWith({ reframe: true }, 'setHumans', hs);
+      if (scenario) await b.callWith({ reframe: true }, 'runScenario', scenario);
       await b.call('setTimeStep', 0.001);
       await b.call('setIntegrator', integrator);
       await b.call('setLimitsEnabled', true);
@@ -86,7 +91,7 @@ async function scene(p, n, integrator) {
       app.onModelChanged(true);
       app.syncSettings();
     }
-  }, { n, integrator, kind: p.kind });
+  }, { n, integrator, kind: p.kind, scenario: SCENARIO });
 }
 
 async function physicsOnly(p, n, integrator) {
@@ -284,7 +289,17 @@ async function each(fn, which = () => true) {
 }
 if (ONLY.has('physics')) for (const n of HUMANS)
   await each(async (b, p) => {
-    for (const integrator of ['rk4', 'euler']) put('physics', b.name, n, { integrator }, await physicsOnly(p, n, integrator));
+    for (const integrator of ['rk4', 'euler']) {
+      // A step can throw (semi-implicit Euler at 1 ms diverges on a limp human with the ground
+      // on: docs/contact.md): report it as the row's result and go on.
+      let r;
+      try {
+        r = await physicsOnly(p, n, integrator);
+      } catch (e) {
+        r = { error: String(e.message ?? e).split('\n')[0] };
+      }
+      put('physics', b.name, n, { integrator }, r);
+    }
   }, (b) => !b.appOnly);
 if (ONLY.has('app')) for (const n of HUMANS)
   for (const integrator of ['rk4', 'euler'])
@@ -300,7 +315,7 @@ console.log(`load average at end: ${results.load_end}`);
 
 // ---- tables ------------------------------------------------------------------------------------
 const get = (what, build, f) => results.rows.find((r) => r.what === what && r.build === build && f(r));
-const cell = (x) => (x ? `${x.simPerWall.toPrecision(3)} (${x.usPerStep.toFixed(0)} µs)` : '–');
+const cell = (x) => (!x ? '–' : x.error ? 'failed (the row says why)' : `${x.simPerWall.toPrecision(3)} (${x.usPerStep.toFixed(0)} µs)`);
 const phys = builds.filter((b) => !b.appOnly);
 if (ONLY.has('physics')) {
   console.log('\nphysics only: sim-seconds per wall-second (µs per step), dt = 1 ms, limits on');
