@@ -25,21 +25,33 @@ void addContactForce(const ContactFrame& c, const Vec3& F, const std::vector<Tra
   if (c.body_b >= 0) fext[c.body_b] += pointForceOnBody(X0[c.body_b], c.pb, -F);
 }
 
+Vec3 contactVelocity(const Data& data, const ContactFrame& c) {
+  Vec3 v = bodyPointVelocityWorld(data, c.body_a, c.pa);
+  if (c.body_b >= 0) v -= bodyPointVelocityWorld(data, c.body_b, c.pb);
+  return c.dirs.transpose() * v;
+}
+
 void contactVelocities(const Data& data, const std::vector<ContactFrame>& frames, int n, VecX& w) {
-  for (int k = 0; k < n; ++k) {
-    const ContactFrame& c = frames[k];
-    Vec3 v = bodyPointVelocityWorld(data, c.body_a, c.pa);
-    if (c.body_b >= 0) v -= bodyPointVelocityWorld(data, c.body_b, c.pb);
-    w.segment<3>(3 * k).noalias() = c.dirs.transpose() * v;
-  }
+  for (int k = 0; k < n; ++k) w.segment<3>(3 * k) = contactVelocity(data, frames[k]);
 }
 
 ArticulatedDelassus::ArticulatedDelassus(const Model& model)
     : zero_v_(VecX::Zero(model.nv)),
       zero_tau_(VecX::Zero(model.nv)),
       qdd_(VecX::Zero(model.nv)),
-      mark_(model.nbodies(), 0) {
+      mark_(model.nbodies(), 0),
+      group_of_(model.nbodies(), 0) {
   needed_.reserve(model.nbodies());
+  const std::vector<int> groups = treeGroups(model);
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+    for (int i = groups[g]; i < groups[g + 1]; ++i) group_of_[i] = static_cast<int>(g);
+  side_start_.assign(groups.size(), 0);
+}
+
+void ArticulatedDelassus::reserve(int n) {
+  if (static_cast<int>(slot_block_.size()) >= n) return;
+  sides_.resize(2 * n);
+  slot_block_.resize(n);
 }
 
 // The impulse response of one group with its factorisation (IA, U, D^-1 of abaFactorGroup or
@@ -114,19 +126,56 @@ void ArticulatedDelassus::operator()(const Model& model, Data& data, const VecX&
                                      const std::vector<ContactFrame>& frames, int n, MatX& G,
                                      const std::vector<char>* prescribed) {
   G.topLeftCorner(3 * n, 3 * n).setZero();
+  const Block whole{G.data(), static_cast<int>(G.rows()), 0};
+  build(model, data, q, frames, n, prescribed, [&](int) { return whole; });
+}
+
+void ArticulatedDelassus::operator()(const Model& model, Data& data, const VecX& q,
+                                     const std::vector<ContactFrame>& frames, const ContactIslands& islands,
+                                     double* G, const std::vector<char>* prescribed) {
+  const int n = islands.count() > 0 ? islands.start(islands.count()) : 0;
+  reserve(n);
+  std::fill(G, G + islands.offset(islands.count()), 0.0);
+  for (int i = 0; i < islands.count(); ++i)
+    for (int s = islands.start(i); s < islands.start(i + 1); ++s)
+      slot_block_[s] = Block{G + islands.offset(i), 3 * islands.size(i), islands.start(i)};
+  build(model, data, q, frames, n, prescribed, [&](int s) { return slot_block_[s]; });
+}
+
+// Per group of trees with contacts: its factorisation once, then per column (a unit impulse on
+// one side of one contact of the group) the propagation through the group's tree and the
+// velocity change at the group's contact sides. An entry G_lk sums the groups that both
+// contacts touch (a contact between two groups: both); contacts on different islands share
+// none, so their entry stays 0 (the island route does not store it).
+template <class BlockOf>
+void ArticulatedDelassus::build(const Model& model, Data& data, const VecX& q, const std::vector<ContactFrame>& frames,
+                                int n, const std::vector<char>* prescribed, BlockOf&& block) {
+  if (static_cast<int>(sides_.size()) < 2 * n) sides_.resize(2 * n);  // (the dense overload's growth)
   forwardKinematics(model, data, q);
   ArticulatedBody* W = data.scratch.data();
-  for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {
+  // the contact sides bucketed by group (counting sort, stable: by slot, A before B)
+  const int ng = static_cast<int>(side_start_.size()) - 1;
+  std::fill(side_start_.begin(), side_start_.end(), 0);
+  for (int k = 0; k < n; ++k)
+    for (int body : {frames[k].body_a, frames[k].body_b})
+      if (body >= 0) ++side_start_[group_of_[body] + 1];
+  for (int g = 0; g < ng; ++g) side_start_[g + 1] += side_start_[g];
+  for (int k = 0; k < n; ++k)  // (side_start_[g] runs to the end of group g's bucket here ...)
+    for (int side = 0; side < 2; ++side) {
+      const int body = side == 0 ? frames[k].body_a : frames[k].body_b;
+      if (body >= 0) sides_[side_start_[group_of_[body]]++] = 2 * k + side;
+    }
+  for (int g = ng; g > 0; --g) side_start_[g] = side_start_[g - 1];  // (... and back to its start)
+  side_start_[0] = 0;
+  auto sideBody = [&](int code) { return code & 1 ? frames[code >> 1].body_b : frames[code >> 1].body_a; };
+  for (int g = 0; g < ng; ++g) {
+    const int s0 = side_start_[g], s1 = side_start_[g + 1];
+    if (s0 == s1) continue;
     const int b = data.groups[g], e = data.groups[g + 1];
-    auto inGroup = [&](int body) { return body >= b && body < e; };
     // the contact bodies of this group and their ancestors, in order (pass 3's bodies)
     std::fill(mark_.begin() + b, mark_.begin() + e, 0);
-    bool any = false;
-    for (int k = 0; k < n; ++k)
-      for (int body : {frames[k].body_a, frames[k].body_b})
-        if (body >= 0 && inGroup(body))
-          for (int i = body; i >= 0 && !mark_[i]; i = model.parent[i]) mark_[i] = 1, any = true;
-    if (!any) continue;
+    for (int c = s0; c < s1; ++c)
+      for (int i = sideBody(sides_[c]); i >= 0 && !mark_[i]; i = model.parent[i]) mark_[i] = 1;
     needed_.clear();  // (capacity nbodies, reserved at construction)
     for (int i = b; i < e; ++i)
       if (mark_[i]) needed_.push_back(i);
@@ -135,25 +184,23 @@ void ArticulatedDelassus::operator()(const Model& model, Data& data, const VecX&
                                 Motion::Zero());
     else
       detail::abaFactorGroup(model, data, b, e, q, zero_v_, zero_tau_, nullptr, Motion::Zero());
-    for (int k = 0; k < n; ++k)
-      for (int side = 0; side < 2; ++side) {
-        const int body = side == 0 ? frames[k].body_a : frames[k].body_b;
-        if (!inGroup(body)) continue;
-        const double sign = side == 0 ? 1.0 : -1.0;  // B gets -lambda
-        for (int j = 0; j < 3; ++j) {
-          propagate(model, data, b, body, frames[k].point, sign * frames[k].dirs.col(j));
-          for (int l = 0; l < n; ++l)  // read the velocity change at every contact of the group
-            for (int sl = 0; sl < 2; ++sl) {
-              const int bl = sl == 0 ? frames[l].body_a : frames[l].body_b;
-              if (!inGroup(bl)) continue;
-              const Mat3& E = data.X0[model.root[bl]].E;
-              const Motion& a = W[bl - b].a;
-              const Vec3 r = E * (frames[l].point - data.X0[bl].r);
-              const Vec3 dv = E.transpose() * (a.tail<3>() + a.head<3>().cross(r));
-              G.block<3, 1>(3 * l, 3 * k + j).noalias() += (sl == 0 ? 1.0 : -1.0) * (frames[l].dirs.transpose() * dv);
-            }
+    for (int c = s0; c < s1; ++c) {
+      const int k = sides_[c] >> 1, body = sideBody(sides_[c]);
+      const double sign = sides_[c] & 1 ? -1.0 : 1.0;  // B gets -lambda
+      const Block B = block(k);
+      for (int j = 0; j < 3; ++j) {
+        propagate(model, data, b, body, frames[k].point, sign * frames[k].dirs.col(j));
+        double* col = B.G + static_cast<std::size_t>(B.ld) * (3 * (k - B.first) + j);
+        for (int cl = s0; cl < s1; ++cl) {  // the velocity change at every contact side on the group
+          const int l = sides_[cl] >> 1, bl = sideBody(sides_[cl]);
+          const Mat3& E = data.X0[model.root[bl]].E;
+          const Motion& a = W[bl - b].a;
+          const Vec3 r = E * (frames[l].point - data.X0[bl].r);
+          const Vec3 dv = E.transpose() * (a.tail<3>() + a.head<3>().cross(r));
+          Eigen::Map<Vec3>(col + 3 * (l - B.first)).noalias() += (sides_[cl] & 1 ? -1.0 : 1.0) * (frames[l].dirs.transpose() * dv);
         }
       }
+    }
   }
 }
 

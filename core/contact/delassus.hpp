@@ -27,11 +27,19 @@
 //
 // Contacts are ContactFrame: the reduced bodies, the point and the three world directions.
 // No allocation in either (buffers are the caller's, sized once).
+//
+// Per island (islands.hpp; the rigid step's route): G is block-diagonal over the contact
+// islands, so only each island's (3 m_i)^2 block is built, into one buffer. By test impulses
+// the columns of different islands share a response: one impulse per island at once (impulses
+// on different groups of trees do not interact), 3 max_i m_i responses instead of 3 n. The
+// articulated route factors each group with contacts once and propagates a column only through
+// that group's tree, reading only the contacts on that group.
 #pragma once
 
 #include <vector>
 
 #include "core/algorithms/kinematics.hpp"
+#include "core/contact/islands.hpp"
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
 
@@ -56,6 +64,9 @@ Mat3 contactBasis(const Vec3& n);
 /// bodies' poses X0 (body_X_world, forwardKinematics).
 void addContactForce(const ContactFrame& c, const Vec3& F, const std::vector<Transform>& X0, ExternalForces& fext);
 
+/// dirs^T (v_A - v_B at the contact point) of one contact, from data's velocities.
+Vec3 contactVelocity(const Data& data, const ContactFrame& c);
+
 /// w[3k + j] = dirs_k(:, j) . (v_A - v_B at the contact point) for the first n contacts, from
 /// data's velocities (forwardKinematics(model, data, q, v)). w: at least 3n entries.
 void contactVelocities(const Data& data, const std::vector<ContactFrame>& frames, int n, VecX& w);
@@ -69,25 +80,53 @@ template <class Response>
 void delassusTestImpulse(const Model& model, Data& kin, const VecX& q, const std::vector<ContactFrame>& frames, int n,
                          Response&& response, ExternalForces& F, VecX& dv, VecX& w, MatX& G);
 
-/// The O(N)-per-column articulated-body Delassus operator (header comment). Sized once.
+/// The island blocks of G by test impulses (header comment): island i's contacts are the
+/// slots frames[islands.start(i) ..) (frames in slot order), its (3 m_i)^2 block goes to
+/// G + islands.offset(i) (column-major). response as for delassusTestImpulse; it must not
+/// couple different groups of trees (no forward dynamics here does). 3 islands.largest()
+/// responses.
+template <class Response>
+void delassusTestImpulseIslands(const Model& model, Data& kin, const VecX& q, const std::vector<ContactFrame>& frames,
+                                const ContactIslands& islands, Response&& response, ExternalForces& F, VecX& dv,
+                                double* G);
+
+/// The O(N)-per-column articulated-body Delassus operator (header comment). Sized once
+/// (reserve for the island route).
 class ArticulatedDelassus {
  public:
   ArticulatedDelassus() = default;
   explicit ArticulatedDelassus(const Model& model);
+  /// Room for n contacts (allocates if more than before).
+  void reserve(int n);
   /// G (top-left 3n x 3n) at configuration q. prescribed: nullptr = all DOFs free (ABA's
   /// factorisation), else the DOFs whose acceleration is prescribed (hybrid dynamics' factorisation:
   /// they do not respond to the impulses). data: a workspace of `model` (its poses X0 are set by
   /// forwardKinematics(q) here, its scratch holds each group's factorisation in turn).
   void operator()(const Model& model, Data& data, const VecX& q, const std::vector<ContactFrame>& frames, int n,
                   MatX& G, const std::vector<char>* prescribed = nullptr);
+  /// The island blocks of G (frames in slot order, blocks at G + islands.offset(i) as for
+  /// delassusTestImpulseIslands); otherwise as above. No allocation once reserved.
+  void operator()(const Model& model, Data& data, const VecX& q, const std::vector<ContactFrame>& frames,
+                  const ContactIslands& islands, double* G, const std::vector<char>* prescribed = nullptr);
 
  private:
+  /// block(s) = {entries, leading dimension, first slot} of the block holding slot s.
+  struct Block {
+    double* G;
+    int ld, first;
+  };
+  template <class BlockOf>
+  void build(const Model& model, Data& data, const VecX& q, const std::vector<ContactFrame>& frames, int n,
+             const std::vector<char>* prescribed, BlockOf&& block);
   /// The velocity change of the bodies needed_ of group b.. (scratch B.a, root axes about each
   /// body origin) for the unit world impulse u at world point p on body k of the group.
   void propagate(const Model& model, Data& data, int b, int k, const Vec3& p, const Vec3& u);
   VecX zero_v_, zero_tau_, qdd_;
   std::vector<char> mark_;   ///< per body: a contact body or an ancestor of one (this group)
   std::vector<int> needed_;  ///< those bodies in order
+  std::vector<int> group_of_;              ///< per body: its group (Data::groups)
+  std::vector<int> side_start_, sides_;    ///< the contact sides (2 slot + side) on each group
+  std::vector<Block> slot_block_;          ///< per slot (island route)
 };
 
 // ---- template implementation ----------------------------------------------------------
@@ -104,6 +143,27 @@ void delassusTestImpulse(const Model& model, Data& kin, const VecX& q, const std
       forwardKinematics(model, kin, q, dv);  // the velocity change of every body
       contactVelocities(kin, frames, n, w);
       G.col(3 * k + j).head(3 * n) = w.head(3 * n);
+    }
+}
+
+template <class Response>
+void delassusTestImpulseIslands(const Model& model, Data& kin, const VecX& q, const std::vector<ContactFrame>& frames,
+                                const ContactIslands& islands, Response&& response, ExternalForces& F, VecX& dv,
+                                double* G) {
+  forwardKinematics(model, kin, q);
+  for (int p = 0; p < islands.largest(); ++p)  // contact p of every island that has one, at once
+    for (int j = 0; j < 3; ++j) {
+      for (Force& f : F) f.setZero();
+      for (int i = 0; i < islands.count(); ++i)
+        if (islands.size(i) > p) addContactForce(frames[islands.start(i) + p], frames[islands.start(i) + p].dirs.col(j), kin.X0, F);
+      response(static_cast<const ExternalForces&>(F), dv);
+      forwardKinematics(model, kin, q, dv);  // the velocity change of every body
+      for (int i = 0; i < islands.count(); ++i) {
+        const int m = islands.size(i), s0 = islands.start(i);
+        if (m <= p) continue;
+        double* col = G + islands.offset(i) + static_cast<std::size_t>(3 * m) * (3 * p + j);
+        for (int l = 0; l < m; ++l) Eigen::Map<Vec3>(col + 3 * l) = contactVelocity(kin, frames[s0 + l]);
+      }
     }
 }
 

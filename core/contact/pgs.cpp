@@ -5,8 +5,9 @@
 
 namespace anthrodyn {
 
-PgsStats projectedGaussSeidel(const MatX& G, const VecX& w0, const VecX& b, const VecX& mu, int n, int max_iterations,
-                              double tol, VecX& lambda) {
+PgsStats projectedGaussSeidel(const Eigen::Ref<const MatX>& G, const Eigen::Ref<const VecX>& w0,
+                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n, int max_iterations,
+                              double tol, Eigen::Ref<VecX> lambda) {
   PgsStats st;
   const int m = 3 * n;
   if (n == 0) {

@@ -29,7 +29,16 @@ struct PgsStats {
 /// Solves the problem above for the first n contacts (G: top-left 3n x 3n; w0: 3n; b: n
 /// normal targets; mu: n friction coefficients, 0 = frictionless). lambda (3n, [n, t1, t2]
 /// per contact) holds the warm start on entry and the impulses on exit. No allocation.
-PgsStats projectedGaussSeidel(const MatX& G, const VecX& w0, const VecX& b, const VecX& mu, int n, int max_iterations,
-                              double tol, VecX& lambda);
+PgsStats projectedGaussSeidel(const Eigen::Ref<const MatX>& G, const Eigen::Ref<const VecX>& w0,
+                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n, int max_iterations,
+                              double tol, Eigen::Ref<VecX> lambda);
+
+/// The statistics of several independent problems (the contact islands) as one: the most sweeps,
+/// the largest residual, converged if every one did. Start from PgsStats{0, 0, true}.
+inline void combine(PgsStats& all, const PgsStats& one) {
+  all.iterations = all.iterations > one.iterations ? all.iterations : one.iterations;
+  all.residual = all.residual > one.residual ? all.residual : one.residual;
+  all.converged = all.converged && one.converged;
+}
 
 }  // namespace anthrodyn

@@ -7,14 +7,22 @@
 namespace anthrodyn {
 
 RigidContactSolver::RigidContactSolver(const Model& reduced)
-    : kin_(reduced), art_(reduced), F_(reduced.nbodies(), Force::Zero()), dv_(VecX::Zero(reduced.nv)) {}
+    : kin_(reduced),
+      art_(reduced),
+      islands_(reduced),
+      F_(reduced.nbodies(), Force::Zero()),
+      dv_(VecX::Zero(reduced.nv)) {}
 
 void RigidContactSolver::reserve(int n) {
   if (n <= capacity()) return;
   frames_.resize(n);
-  for (VecX* x : {&w_, &w0_, &wminus_, &lambda_, &corr_, &zeros3_}) x->setZero(3 * n);
+  for (VecX* x : {&w0_, &wminus_, &lambda_, &corr_, &zeros3_}) x->setZero(3 * n);
   for (VecX* x : {&b_, &mu_, &e_, &zeros_, &allow_}) x->setZero(n);
-  G_.setZero(3 * n, 3 * n);
+  G_.setZero(9 * static_cast<Eigen::Index>(n) * n);  // every contact in one island at worst
+  body_a_.resize(n);
+  body_b_.resize(n);
+  islands_.reserve(n);
+  art_.reserve(n);
   prev_key_.resize(n);
   prev_impulse_.resize(n);
   prev_allow_.resize(n);
@@ -25,9 +33,19 @@ void RigidContactSolver::setup(const ReducedModel& r, const VecX& q, const VecX&
   if (n > capacity()) reserve(std::max(n, 2 * capacity()));  // the one allocation: more contacts than ever before
   n_ = n;
   if (inherit) prev_n_ = 0;  // a rigid phase before the compliant one is another time
-  forwardKinematics(r.model, kin_, q, v);
+  // the islands: the solver's arrays hold the contacts island by island (slot s: contact
+  // islands_.contact(s); one island: the contacts' order)
   for (int k = 0; k < n; ++k) {
-    Contact& c = contacts[k];
+    body_a_[k] = r.body[contacts[k].body];
+    body_b_[k] = contacts[k].other >= 0 ? r.body[contacts[k].other] : -1;
+  }
+  if (islands_on_)
+    islands_.find(body_a_, body_b_, n);
+  else
+    islands_.single(n);
+  forwardKinematics(r.model, kin_, q, v);
+  for (int k = 0; k < n; ++k) {  // slot k
+    Contact& c = contacts[islands_.contact(k)];
     ContactFrame& f = frames_[k];
     f.body_a = r.body[c.body];
     f.body_b = c.other >= 0 ? r.body[c.other] : -1;
@@ -63,7 +81,13 @@ const PgsStats& RigidContactSolver::solve(const Model& model, const VecX& q, con
     const double wn = wminus_[3 * k];
     b_[k] = wn < 0.0 ? -e_[k] * wn : 0.0;  // Newton: v_n+ >= -e v_n- when approaching
   }
-  stats_ = projectedGaussSeidel(G_, w0_, b_, mu_, n_, p.max_iterations, p.tolerance, lambda_);
+  stats_ = PgsStats{0, 0.0, true};  // (no contact: converged in no sweep)
+  for (int i = 0; i < islands_.count(); ++i) {  // each island its own problem
+    const int s0 = islands_.start(i), m = islands_.size(i);
+    combine(stats_, projectedGaussSeidel(delassusBlock(i), w0_.segment(3 * s0, 3 * m), b_.segment(s0, m),
+                                         mu_.segment(s0, m), m, p.max_iterations, p.tolerance,
+                                         lambda_.segment(3 * s0, 3 * m)));
+  }
   return stats_;
 }
 
@@ -75,8 +99,9 @@ void RigidContactSolver::addImpulseForces(double h, ExternalForces& fext) const 
 void RigidContactSolver::recordForces(std::vector<Contact>& contacts, double h) const {
   for (int k = 0; k < n_; ++k) {
     const Mat3& d = frames_[k].dirs;
-    contacts[k].normal_force = lambda_[3 * k] / h;
-    contacts[k].friction = (lambda_[3 * k + 1] * d.col(1) + lambda_[3 * k + 2] * d.col(2)) / h;
+    Contact& c = contacts[islands_.contact(k)];
+    c.normal_force = lambda_[3 * k] / h;
+    c.friction = (lambda_[3 * k + 1] * d.col(1) + lambda_[3 * k + 2] * d.col(2)) / h;
   }
 }
 
@@ -84,16 +109,27 @@ bool RigidContactSolver::projection(const std::vector<Contact>& contacts, double
                                     ExternalForces& F) {
   proj_stats_ = PgsStats();
   // w+ = G lambda + w0: the contact velocities after the step; d+ = d - h w+_n. Only depth
-  // beyond the slop and the contact's allowance is drift.
+  // beyond the slop and the contact's allowance is drift. Per island: one with no such depth
+  // keeps mu = 0 (what its frictionless PGS would give in one sweep) and is not solved.
   bool any = false;
-  for (int k = 0; k < n_; ++k) {
-    const double wn = w0_[3 * k] + G_.row(3 * k).head(3 * n_).dot(lambda_.head(3 * n_));
-    b_[k] = contacts[k].depth - h * wn - p.slop - allow_[k];
-    any = any || b_[k] > 0.0;
+  for (int i = 0; i < islands_.count(); ++i) {
+    const int s0 = islands_.start(i), m = islands_.size(i);
+    const Eigen::Map<const MatX> G = delassusBlock(i);
+    corr_.segment(3 * s0, 3 * m).setZero();
+    bool deeper = false;
+    for (int l = 0; l < m; ++l) {
+      const int k = s0 + l;
+      const double wn = w0_[3 * k] + G.row(3 * l).dot(lambda_.segment(3 * s0, 3 * m));
+      b_[k] = contacts[islands_.contact(k)].depth - h * wn - p.slop - allow_[k];
+      deeper = deeper || b_[k] > 0.0;
+    }
+    if (!deeper) continue;
+    if (!any) proj_stats_ = PgsStats{0, 0.0, true};
+    any = true;
+    combine(proj_stats_, projectedGaussSeidel(G, zeros3_.head(3 * m), b_.segment(s0, m), zeros_.head(m), m,
+                                              p.max_iterations, p.tolerance, corr_.segment(3 * s0, 3 * m)));
   }
   if (!any) return false;
-  corr_.head(3 * n_).setZero();
-  proj_stats_ = projectedGaussSeidel(G_, zeros3_, b_, zeros_, n_, p.max_iterations, p.tolerance, corr_);
   for (Force& f : F) f.setZero();
   for (int k = 0; k < n_; ++k) addContactForce(frames_[k], corr_[3 * k] * frames_[k].dirs.col(0), kin_.X0, F);
   return true;
@@ -101,7 +137,8 @@ bool RigidContactSolver::projection(const std::vector<Contact>& contacts, double
 
 void RigidContactSolver::remember(const std::vector<Contact>& contacts) {
   for (int k = 0; k < n_; ++k) {
-    prev_key_[k] = {contacts[k].shape, contacts[k].other_shape};
+    const Contact& c = contacts[islands_.contact(k)];
+    prev_key_[k] = {c.shape, c.other_shape};
     prev_impulse_[k].noalias() = frames_[k].dirs * lambda_.segment<3>(3 * k);
     prev_allow_[k] = allow_[k];
   }

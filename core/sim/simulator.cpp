@@ -83,7 +83,7 @@ struct ReducedStage {
 }  // namespace
 
 /// Contacts the rigid model's buffers are sized for before the first step (rigid_step.hpp
-/// reserve): 256 contacts = a 768 x 768 G, 4.7 MB.
+/// reserve): 256 contacts = 768^2 doubles for G's island blocks, 4.7 MB.
 constexpr int kRigidReserve = 256;
 
 struct Simulator::Impl {
@@ -142,8 +142,9 @@ struct Simulator::Impl {
       dirty = true;
     }
     if (dirty) rebuild(alg);
-    // G is dense, (3 n)^2: room for every ground shape of a few humans, never more than
-    // kRigidReserve contacts up front (100 humans' 2408 would be 417 MB); a step with more grows it
+    // G's island blocks share a buffer of (3 n)^2 (every contact in one island at worst): room for
+    // every ground shape of a few humans, never more than kRigidReserve contacts up front (100
+    // humans' 2408 would be 417 MB); a step with more grows it
     if (contact.model == ContactModel::Rigid)
       red->rigid.reserve(std::min(red->contact.groundShapeCount() + 8, kRigidReserve));
     const bool tf = solver == AccelerationSolver::TestForce;
