@@ -64,7 +64,8 @@ struct ReducedStage {
         fimp(r.model.nbodies(), Force::Zero()),
         rigid_F(r.model.nbodies(), Force::Zero()),
         a_free(VecX::Zero(r.model.nv)),
-        dv(VecX::Zero(r.model.nv)) {}
+        dv(VecX::Zero(r.model.nv)),
+        dq(VecX::Zero(r.model.nv)) {}
 
   ReducedModel r;
   IntegratorWorkspace ws;
@@ -77,7 +78,7 @@ struct ReducedStage {
   RigidContactSolver rigid;  ///< the rigid model's step (contact/rigid_step.hpp)
   ExternalForces fimp;       ///< rigid: applied forces + test / contact impulses
   ExternalForces rigid_F;    ///< rigid: the drift correction impulses
-  VecX a_free, dv;           ///< rigid: the acceleration without contact, a velocity change
+  VecX a_free, dv, dq;       ///< rigid: the acceleration without contact, a velocity change, the drift correction
 };
 
 }  // namespace
@@ -289,13 +290,15 @@ struct Simulator::Impl {
     out.record(s.r, s.dynamics.qdd(), s.dynamics.tau(), m);
     rs.recordForces(cs.recordedContacts(), dt);
     cs.updateFootLoads(ground);
-    s.v += dt * s.dynamics.qdd();
+    s.dv = dt * s.dynamics.qdd();
+    // drift: lift contacts predicted deeper than the slop (no velocity change). Its response is
+    // taken at (q, v), where a_free is: at (q+, v+) it would add (qdd_free(q+, v+) -
+    // qdd_free(q, v)) / scale to every DOF of the scene (a body far from any deep contact moved).
+    const bool lift = rs.projection(cs.recordedContacts(), dt, contact.rigid, s.rigid_F);
+    if (lift) response(s.rigid_F, s.dq);
+    s.v += s.dv;
     s.r.model.integrate(s.q, s.v, dt, s.q);
-    // drift: lift contacts predicted deeper than the slop (no velocity change)
-    if (rs.projection(cs.recordedContacts(), dt, contact.rigid, s.rigid_F)) {
-      response(s.rigid_F, s.dv);
-      s.r.model.integrate(s.q, s.dv, 1.0, s.q);
-    }
+    if (lift) s.r.model.integrate(s.q, s.dq, 1.0, s.q);
     rs.remember(cs.recordedContacts());
     const int bad = firstNonFinite(s.q);
     if (bad >= 0) fail("integration gave a non-finite configuration", dofOfCoordinate(s.r.model, bad));
