@@ -11,11 +11,14 @@
 #include "core/algorithms/kinematics.hpp"
 #include "core/contact/contact_settings.hpp"
 #include "core/contact/delassus.hpp"
+#include "core/contact/rigid_step.hpp"
+#include "core/multibody/reduce.hpp"
 #include "core/control/prescribed_dynamics.hpp"
 #include "core/human/human.hpp"
 #include "core/sim/scenarios.hpp"
 #include "core/sim/simulator.hpp"
 #include "tests/ground_spheres.hpp"
+#include "tests/lying_heap.hpp"
 #include "tests/util.hpp"
 
 using namespace anthrodyn;
@@ -208,6 +211,200 @@ TEST(RigidContact, ArticulatedDelassusWithEveryJointPrescribedIsTheRigidBodyResp
     }
   }
 }
+
+// ---- contact islands (islands.hpp): per-island blocks of G and per-island PGS ---------------
+
+namespace {
+
+/// A scene of three humans in random poses (one reduced model: three groups of trees) with two
+/// ground contacts per human and a body-body contact for each pair in `links` (human a's body
+/// against human b's). Contact shapes are distinct ids (ground contacts: other_shape -1).
+struct IslandScene {
+  Model full;
+  ReducedModel r;
+  VecX q, v;
+  std::vector<Contact> contacts;
+};
+
+IslandScene islandScene(std::mt19937& rng, const std::vector<std::pair<int, int>>& links) {
+  IslandScene s{buildScene(std::vector<HumanParams>(3)), {}, {}, {}, {}};
+  s.q = s.full.randomConfiguration(rng);
+  s.v = test::randomVector(rng, s.full.nv);
+  s.r = reduceModel(s.full, std::vector<char>(s.full.nv, 0), s.q, true);
+  Data d(s.full);
+  forwardKinematics(s.full, d, s.q);
+  std::uniform_int_distribution<int> body(0, kHumanBodies - 1);
+  auto add = [&](int a, int b) {
+    Contact c;
+    c.body = a;
+    c.other = b;
+    c.shape = static_cast<int>(s.contacts.size());
+    c.other_shape = b >= 0 ? 100 + c.shape : -1;
+    c.point = d.X0[a].r + test::randomVector(rng, 3, 0.1);
+    c.normal = test::randomVector(rng, 3).normalized();
+    c.depth = 1e-3;
+    s.contacts.push_back(c);
+  };
+  // interleaved: human 0, 1, 2, 0, 1, 2, then the links (islands are not contiguous in contact order)
+  for (int rep = 0; rep < 2; ++rep)
+    for (int h = 0; h < 3; ++h) add(h * kHumanBodies + body(rng), -1);
+  for (const auto& [a, b] : links) {  // (a == b: a contact within one human, which links nothing)
+    const int ba = body(rng);
+    int bb = body(rng);
+    if (a == b && bb == ba) bb = (ba + 1) % kHumanBodies;
+    add(a * kHumanBodies + ba, b * kHumanBodies + bb);
+  }
+  return s;
+}
+
+/// The solver's island blocks as one dense matrix (zeros between islands), slot order.
+MatX blockDiagonal(const RigidContactSolver& rs) {
+  const int n = rs.contactCount();
+  MatX G = MatX::Zero(3 * n, 3 * n);
+  for (int i = 0; i < rs.islands().count(); ++i) {
+    const int s0 = 3 * rs.islands().start(i), m = 3 * rs.islands().size(i);
+    G.block(s0, s0, m, m) = rs.delassusBlock(i);
+  }
+  return G;
+}
+
+
+/// The scene of islandScene(links) through the solver, per route (articulated, with and without
+/// prescribed DOFs; test impulses through ABA): `islands` islands whose first contacts are
+/// `first` (islands by their first contact, each island's contacts in order); each island block
+/// equals the block of J M^-1 J^T (J_F M_FF^-1 J_F^T) from CRBA over the whole scene to 1e-10, whose
+/// entries between islands are zero; the per-island PGS impulses equal the dense whole-scene PGS
+/// on the assembled G and the solver's whole-scene mode (setIslands(false): the one-block solve
+/// of before) to 1e-12 (a fixed number of sweeps: tolerance 1e-300), the recorded forces too, and
+/// so do the drift projection's impulses.
+void expectIslandsMatchTheDenseScene(std::mt19937& rng, const std::vector<std::pair<int, int>>& links, int islands,
+                                     const std::vector<int>& first) {
+  IslandScene sc = islandScene(rng, links);
+  const Model& m = sc.r.model;
+  const int n = static_cast<int>(sc.contacts.size());
+  Ground g;
+  g.restitution = 0.5;
+  g.friction = 0.3;
+  ContactSettings set;
+  set.friction = 0.9;
+  RigidParams p;
+  p.max_iterations = 40;
+  p.tolerance = 1e-300;
+  // the free velocity: every contact approaching at 1 m/s and sliding at up to 2 m/s (J has
+  // full row rank: v_free = J^T (J J^T)^-1 w), so that each one's cone and mu matter
+  VecX w_target = test::randomVector(rng, 3 * n, 2.0);
+  for (int k = 0; k < n; ++k) w_target[3 * k] = -1.0;
+  VecX v_free;
+  {
+    RigidContactSolver probe(m);
+    std::vector<Contact> c = sc.contacts;
+    probe.setup(sc.r, sc.q, sc.v, c, n, g, set);
+    std::vector<ContactFrame> in_order(n);  // the frames in contact order
+    for (int s = 0; s < n; ++s) in_order[probe.islands().contact(s)] = probe.frames()[s];
+    const MatX J = contactJacobian(m, sc.q, in_order);
+    v_free = J.transpose() * (J * J.transpose()).ldlt().solve(w_target);
+  }
+  std::vector<char> mask = test::randomSubset(rng, m.nv, 30);
+  for (int i = 0; i < 6; ++i) mask[i] = 0;
+  for (int route = 0; route < 3; ++route) {
+    const std::vector<char>* prescribed = route == 1 ? &mask : nullptr;
+    auto build = [&](RigidContactSolver& rs, std::vector<Contact>& contacts) {
+      rs.setup(sc.r, sc.q, sc.v, contacts, n, g, set);
+      if (route < 2) {
+        rs.delassusArticulated(m, sc.q, prescribed);
+      } else {
+        Data da(m);
+        const VecX tau = VecX::Zero(m.nv), a_base = aba(m, da, sc.q, sc.v, tau);
+        ExternalForces Fs(m.nbodies(), Force::Zero());
+        rs.delassus(m, sc.q, [&](const ExternalForces& f, VecX& out) {
+          for (int i = 0; i < m.nbodies(); ++i) Fs[i] = 1e3 * f[i];
+          out = (aba(m, da, sc.q, sc.v, tau, &Fs) - a_base) / 1e3;
+        });
+      }
+      rs.solve(m, sc.q, v_free, p);
+    };
+    RigidContactSolver rs(m), whole(m);
+    rs.reserve(n);
+    whole.reserve(n);
+    whole.setIslands(false);
+    std::vector<Contact> contacts = sc.contacts, contacts_whole = sc.contacts;
+    build(rs, contacts);
+    build(whole, contacts_whole);
+    const ContactIslands& isl = rs.islands();
+    ASSERT_EQ(isl.count(), islands) << islands;
+    ASSERT_EQ(whole.islands().count(), 1);
+    // islands by their first contact, each island's contacts in order, every contact once
+    std::vector<int> seen(n, 0);
+    for (int i = 0; i < isl.count(); ++i) {
+      EXPECT_EQ(isl.contact(isl.start(i)), first[i]) << islands;
+      for (int s = isl.start(i); s + 1 < isl.start(i + 1); ++s) EXPECT_LT(isl.contact(s), isl.contact(s + 1));
+      for (int s = isl.start(i); s < isl.start(i + 1); ++s) ++seen[isl.contact(s)];
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), n);
+    // the reference: J M^-1 J^T (or J_F M_FF^-1 J_F^T) from CRBA over the whole scene, slot order
+    Data dc(m);
+    const MatX M = crba(m, dc, sc.q);
+    const MatX J = contactJacobian(m, sc.q, rs.frames());
+    const MatX Gref = prescribed ? freeDofsDelassus(M, J, *prescribed) : MatX(J * M.llt().solve(J.transpose()));
+    const double scale = Gref.cwiseAbs().maxCoeff();
+    const MatX G = blockDiagonal(rs);
+    EXPECT_LT((G - Gref).cwiseAbs().maxCoeff(), 1e-10 * scale) << islands << " islands, route " << route;
+    // impulses: per island = the dense PGS on the whole G = the solver's one-block solve
+    VecX w0(3 * n), wm(3 * n), b(n), mu(n), lambda = VecX::Zero(3 * n);
+    Data dk(m);
+    forwardKinematics(m, dk, sc.q, v_free);
+    contactVelocities(dk, rs.frames(), n, w0);
+    forwardKinematics(m, dk, sc.q, sc.v);
+    contactVelocities(dk, rs.frames(), n, wm);
+    for (int s = 0; s < n; ++s) {
+      const bool ground = contacts[isl.contact(s)].other < 0;
+      mu[s] = ground ? g.friction : set.friction;
+      b[s] = wm[3 * s] < 0.0 ? -(ground ? g.restitution : 0.0) * wm[3 * s] : 0.0;
+    }
+    const PgsStats st = projectedGaussSeidel(G, w0, b, mu, n, p.max_iterations, p.tolerance, lambda);
+    const double lscale = std::max(1e-3, lambda.cwiseAbs().maxCoeff());
+    EXPECT_LT((rs.impulses().head(3 * n) - lambda).cwiseAbs().maxCoeff(), 1e-12 * lscale) << islands << " islands, route " << route;
+    EXPECT_EQ(rs.stats().iterations, st.iterations);
+    VecX lw(3 * n);  // the one-block solve, back from its (contact-order) slots to rs's slots
+    for (int s = 0; s < n; ++s) lw.segment<3>(3 * s) = whole.impulses().segment<3>(3 * isl.contact(s));
+    EXPECT_LT((rs.impulses().head(3 * n) - lw).cwiseAbs().maxCoeff(), 1e-12 * lscale) << islands << " islands, route " << route;
+    rs.recordForces(contacts, 1e-3);  // the outputs in the contacts' own order
+    whole.recordForces(contacts_whole, 1e-3);
+    for (int k = 0; k < n; ++k)
+      EXPECT_NEAR(contacts[k].normal_force, contacts_whole[k].normal_force, 1e-12 * lscale / 1e-3) << k;
+    // the drift projection: the first human's first contact 5 mm deep, the rest shallow
+    contacts[0].depth = contacts_whole[0].depth = 5e-3;
+    ExternalForces F(m.nbodies(), Force::Zero()), Fw(m.nbodies(), Force::Zero());
+    ASSERT_TRUE(rs.projection(contacts, 1e-3, p, F));
+    ASSERT_TRUE(whole.projection(contacts_whole, 1e-3, p, Fw));
+    double fmax = 0.0, diff = 0.0;
+    for (int i = 0; i < m.nbodies(); ++i) {
+      fmax = std::max(fmax, Fw[i].cwiseAbs().maxCoeff());
+      diff = std::max(diff, (F[i] - Fw[i]).cwiseAbs().maxCoeff());
+    }
+    EXPECT_GT(fmax, 0.0);
+    EXPECT_LT(diff, 1e-12 * fmax) << islands << " islands, route " << route;
+  }
+}
+
+}  // namespace
+
+TEST(RigidContact, SeparateIslandsGiveTheDenseSceneBlocksAndImpulses) {
+  // Three humans in one model with ground contacts only: three islands (contacts 0, 1, 2 are
+  // humans 0, 1, 2 on the ground), and a contact within human 2 (it links nothing).
+  std::mt19937 rng(41);
+  expectIslandsMatchTheDenseScene(rng, {}, 3, {0, 1, 2});
+  expectIslandsMatchTheDenseScene(rng, {{2, 2}}, 3, {0, 1, 2});
+}
+
+TEST(RigidContact, IslandsMergeWhenHumansTouchAndMatchTheDenseScene) {
+  // A segment contact between humans 0 and 1 merges their islands ({0, 1}, {2}); 2-0 and 1-2
+  // chain all three into one (the contacts' own order: the solve of before).
+  std::mt19937 rng(42);
+  expectIslandsMatchTheDenseScene(rng, {{2, 2}, {0, 1}}, 2, {0, 2});
+  expectIslandsMatchTheDenseScene(rng, {{2, 0}, {1, 2}}, 1, {0});
+}
+
 
 // ---- the rigid step on single bodies (the Simulator with ContactModel::Rigid) ----------------
 
@@ -446,5 +643,50 @@ TEST(RigidContact, AbaAndLagrangeGiveTheSameImpulsesOnTheHuman) {
     for (int c = 0; c < sims[0]->contactCount(); ++c)
       EXPECT_LT((sims[0]->contacts()[c].force() - sims[1]->contacts()[c].force()).norm() * 1e-3, 1e-9)
           << humans << " humans, contact " << c;
+  }
+}
+
+TEST(RigidContact, AHumanOnItsOwnIslandMovesAsIfTheOthersWereNotThere) {
+  // Two humans lying side by side 0.7 m apart (lyingHeap: body collision on) fall onto the
+  // ground, 200 steps: two islands. Run again with the second human falling 2x as fast, and
+  // turning: the first one's trajectory is the same, to the last bit here (1e-12 asked). The
+  // islands are separate problems, each solved to its own convergence (one dense solve of the
+  // scene stops on the scene's largest change), and the drift projection's response is taken at
+  // the step's start state (at the end state it moved every DOF of the scene when any contact
+  // was lifted).
+  auto run = [](double fall, double turn, int& lifts) {
+    auto sim = test::lyingHeap(2, 2, true, IntegratorType::SemiImplicitEuler);
+    ContactSettings cs = sim->contactSettings();
+    cs.model = ContactModel::Rigid;
+    sim->setContactSettings(cs);
+    const int r1 = humanRoots(sim->model())[1], iv = sim->model().idx_v[r1];
+    VecX v = sim->v();
+    v[iv + 2] += turn;  // about the pelvis frame's z: the long axis, lying
+    v.segment<3>(iv + 3) *= fall;
+    sim->setState(sim->q(), v);
+    std::vector<VecX> states;
+    int most = 0;
+    lifts = 0;  // steps with a drift projection
+    for (int k = 0; k < 200; ++k) {
+      sim->step(1);
+      most = std::max(most, sim->contactCount());
+      lifts += sim->rigidProjectionStats().iterations > 0;
+      for (int i = 0; i < sim->contactCount(); ++i) {
+        const Contact& c = sim->contacts()[i];
+        EXPECT_FALSE(c.other >= 0 && c.body / kHumanBodies != c.other / kHumanBodies);  // they do not touch
+      }
+      states.push_back(sim->q().head(sim->model().idx_q[r1]));
+    }
+    EXPECT_GE(most, 8);
+    return states;
+  };
+  int lifts = 0;
+  const std::vector<VecX> a = run(1.0, 0.0, lifts);
+  for (const auto& [fall, turn] : {std::pair<double, double>{2.0, 0.0}, {2.0, 1.0}}) {
+    const std::vector<VecX> b = run(fall, turn, lifts);
+    EXPECT_GT(lifts, 0);  // the faster landing is lifted
+    double diff = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
+    EXPECT_LT(diff, 1e-12) << fall << " " << turn;
   }
 }
