@@ -759,18 +759,17 @@ TEST(ContactPhysics, HundredHumansDroppedInAHeap) {
   // the contacts only store and dissipate), no shape deeper than 3 cm in the ground, and no
   // allocation after the first step. Under AddressSanitizer 12 humans (three layers of 4).
   //
-  // The rigid run takes 25 humans (five layers of 5; 4 humans in two layers of 2 under
-  // AddressSanitizer): its G is one dense (3 n_c)^2 block for the whole scene and every limit
-  // pivot is a solve of the whole scene (25 humans: 0.65 s CPU for the 300 steps; 100 humans
-  // passed too, in 12.5 s: 251 contacts, up to 73 solves a step). Per-island blocks of G are not
-  // done (docs/contact.md "Not done").
+  // The rigid run takes the same 100 humans (4 humans in two layers of 2 under AddressSanitizer):
+  // G and PGS per contact island (islands.hpp; up to 251 contacts, the largest island 37), 0.92 s
+  // CPU for the 300 steps (8.1 s with one dense block for the scene; 25 humans: 0.16 s, 0.41 s
+  // before). Every limit pivot is still a solve of the whole scene (up to 71 solves a step).
   // Its contacts are recorded at the depth they were found at, before the step lifts them:
   // at most the slop plus h |v_n| for a contact that opened in the step -- below 2 x slop + h 2 m/s
   // = 2 mm (1.29 mm seen).
 #ifdef __SANITIZE_ADDRESS__
   const int compliant_humans = 12, compliant_per_layer = 4, rigid_humans = 4, rigid_per_layer = 2;
 #else
-  const int compliant_humans = 100, compliant_per_layer = 25, rigid_humans = 25, rigid_per_layer = 5;
+  const int compliant_humans = 100, compliant_per_layer = 25, rigid_humans = 100, rigid_per_layer = 25;
 #endif
   for (ContactModel model : kModels) {
     const bool rigid = model == ContactModel::Rigid;
