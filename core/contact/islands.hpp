@@ -5,8 +5,8 @@
 // contact belongs to the island of its body's group; a segment-segment contact between two
 // humans joins theirs. Contacts of different islands do not see each other's impulses, so
 // G = J M^-1 J^T is block-diagonal over the islands (G_kl = 0 exactly, M is block-diagonal
-// over the groups) and each block is its own contact problem (Baraff 1994, sec. 8; Erleben
-// 2007, ch. 2 "contact graph").
+// over the groups) and each block is its own contact problem (the contact graph's components,
+// as in Erleben 2007).
 //
 // find() numbers the islands by their first contact and lists the contacts island by island,
 // each island's in their original order (`slot` s holds contact order[s]): with one island the
