@@ -363,11 +363,13 @@ void expectIslandsMatchTheDenseScene(std::mt19937& rng, const std::vector<std::p
     }
     const PgsStats st = projectedGaussSeidel(G, w0, b, mu, n, p.max_iterations, p.tolerance, lambda);
     const double lscale = std::max(1e-3, lambda.cwiseAbs().maxCoeff());
-    EXPECT_LT((rs.impulses().head(3 * n) - lambda).cwiseAbs().maxCoeff(), 1e-12 * lscale) << islands << " islands, route " << route;
+    EXPECT_LT((rs.impulses().head(3 * n) - lambda).cwiseAbs().maxCoeff(), 1e-12 * lscale)
+        << islands << " islands, route " << route;
     EXPECT_EQ(rs.stats().iterations, st.iterations);
     VecX lw(3 * n);  // the one-block solve, back from its (contact-order) slots to rs's slots
     for (int s = 0; s < n; ++s) lw.segment<3>(3 * s) = whole.impulses().segment<3>(3 * isl.contact(s));
-    EXPECT_LT((rs.impulses().head(3 * n) - lw).cwiseAbs().maxCoeff(), 1e-12 * lscale) << islands << " islands, route " << route;
+    EXPECT_LT((rs.impulses().head(3 * n) - lw).cwiseAbs().maxCoeff(), 1e-12 * lscale)
+        << islands << " islands, route " << route;
     rs.recordForces(contacts, 1e-3);  // the outputs in the contacts' own order
     whole.recordForces(contacts_whole, 1e-3);
     for (int k = 0; k < n; ++k)

@@ -197,7 +197,8 @@ void ArticulatedDelassus::build(const Model& model, Data& data, const VecX& q, c
           const Motion& a = W[bl - b].a;
           const Vec3 r = E * (frames[l].point - data.X0[bl].r);
           const Vec3 dv = E.transpose() * (a.tail<3>() + a.head<3>().cross(r));
-          Eigen::Map<Vec3>(col + 3 * (l - B.first)).noalias() += (sides_[cl] & 1 ? -1.0 : 1.0) * (frames[l].dirs.transpose() * dv);
+          const double sl = sides_[cl] & 1 ? -1.0 : 1.0;
+          Eigen::Map<Vec3>(col + 3 * (l - B.first)).noalias() += sl * (frames[l].dirs.transpose() * dv);
         }
       }
     }

@@ -155,7 +155,10 @@ void delassusTestImpulseIslands(const Model& model, Data& kin, const VecX& q, co
     for (int j = 0; j < 3; ++j) {
       for (Force& f : F) f.setZero();
       for (int i = 0; i < islands.count(); ++i)
-        if (islands.size(i) > p) addContactForce(frames[islands.start(i) + p], frames[islands.start(i) + p].dirs.col(j), kin.X0, F);
+        if (islands.size(i) > p) {
+          const ContactFrame& c = frames[islands.start(i) + p];
+          addContactForce(c, c.dirs.col(j), kin.X0, F);
+        }
       response(static_cast<const ExternalForces&>(F), dv);
       forwardKinematics(model, kin, q, dv);  // the velocity change of every body
       for (int i = 0; i < islands.count(); ++i) {

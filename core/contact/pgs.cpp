@@ -6,8 +6,8 @@
 namespace anthrodyn {
 
 PgsStats projectedGaussSeidel(const Eigen::Ref<const MatX>& G, const Eigen::Ref<const VecX>& w0,
-                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n, int max_iterations,
-                              double tol, Eigen::Ref<VecX> lambda) {
+                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n,
+                              int max_iterations, double tol, Eigen::Ref<VecX> lambda) {
   PgsStats st;
   const int m = 3 * n;
   if (n == 0) {

@@ -30,8 +30,8 @@ struct PgsStats {
 /// normal targets; mu: n friction coefficients, 0 = frictionless). lambda (3n, [n, t1, t2]
 /// per contact) holds the warm start on entry and the impulses on exit. No allocation.
 PgsStats projectedGaussSeidel(const Eigen::Ref<const MatX>& G, const Eigen::Ref<const VecX>& w0,
-                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n, int max_iterations,
-                              double tol, Eigen::Ref<VecX> lambda);
+                              const Eigen::Ref<const VecX>& b, const Eigen::Ref<const VecX>& mu, int n,
+                              int max_iterations, double tol, Eigen::Ref<VecX> lambda);
 
 /// The statistics of several independent problems (the contact islands) as one: the most sweeps,
 /// the largest residual, converged if every one did. Start from PgsStats{0, 0, true}.

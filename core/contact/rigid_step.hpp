@@ -51,7 +51,8 @@ class RigidContactSolver {
   void reserve(int n);
   int capacity() const { return static_cast<int>(frames_.size()); }
 
-  /// The first n contacts at the state (q, v) of the reduced model r.model: frames, points
+  /// The first n contacts at the state (q, v) of the reduced model r.model, held island by
+  /// island (slot s: contact islands().contact(s); one island: their order): frames, points
   /// (fills Contact::point_body / other_point_body), mu, e, w-, the warm start and the depth
   /// allowances. inherit: the depths are not this solver's (a compliant step, or a rebuild mid-run
   /// before it): beyond the slop they become the allowances; the last rigid step is forgotten.
