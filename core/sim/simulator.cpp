@@ -64,7 +64,8 @@ struct ReducedStage {
         fimp(r.model.nbodies(), Force::Zero()),
         rigid_F(r.model.nbodies(), Force::Zero()),
         a_free(VecX::Zero(r.model.nv)),
-        dv(VecX::Zero(r.model.nv)) {}
+        dv(VecX::Zero(r.model.nv)),
+        dq(VecX::Zero(r.model.nv)) {}
 
   ReducedModel r;
   IntegratorWorkspace ws;
@@ -77,13 +78,13 @@ struct ReducedStage {
   RigidContactSolver rigid;  ///< the rigid model's step (contact/rigid_step.hpp)
   ExternalForces fimp;       ///< rigid: applied forces + test / contact impulses
   ExternalForces rigid_F;    ///< rigid: the drift correction impulses
-  VecX a_free, dv;           ///< rigid: the acceleration without contact, a velocity change
+  VecX a_free, dv, dq;       ///< rigid: the acceleration without contact, a velocity change, the drift correction
 };
 
 }  // namespace
 
 /// Contacts the rigid model's buffers are sized for before the first step (rigid_step.hpp
-/// reserve): 256 contacts = a 768 x 768 G, 4.7 MB.
+/// reserve): 256 contacts = 768^2 doubles for G's island blocks, 4.7 MB.
 constexpr int kRigidReserve = 256;
 
 struct Simulator::Impl {
@@ -142,8 +143,9 @@ struct Simulator::Impl {
       dirty = true;
     }
     if (dirty) rebuild(alg);
-    // G is dense, (3 n)^2: room for every ground shape of a few humans, never more than
-    // kRigidReserve contacts up front (100 humans' 2408 would be 417 MB); a step with more grows it
+    // G's island blocks share a buffer of (3 n)^2 (every contact in one island at worst): room for
+    // every ground shape of a few humans, never more than kRigidReserve contacts up front (100
+    // humans' 2408 would be 417 MB); a step with more grows it
     if (contact.model == ContactModel::Rigid)
       red->rigid.reserve(std::min(red->contact.groundShapeCount() + 8, kRigidReserve));
     const bool tf = solver == AccelerationSolver::TestForce;
@@ -288,13 +290,15 @@ struct Simulator::Impl {
     out.record(s.r, s.dynamics.qdd(), s.dynamics.tau(), m);
     rs.recordForces(cs.recordedContacts(), dt);
     cs.updateFootLoads(ground);
-    s.v += dt * s.dynamics.qdd();
+    s.dv = dt * s.dynamics.qdd();
+    // drift: lift contacts predicted deeper than the slop (no velocity change). Its response is
+    // taken at (q, v), where a_free is: at (q+, v+) it would add (qdd_free(q+, v+) -
+    // qdd_free(q, v)) / scale to every DOF of the scene (a body far from any deep contact moved).
+    const bool lift = rs.projection(cs.recordedContacts(), dt, contact.rigid, s.rigid_F);
+    if (lift) response(s.rigid_F, s.dq);
+    s.v += s.dv;
     s.r.model.integrate(s.q, s.v, dt, s.q);
-    // drift: lift contacts predicted deeper than the slop (no velocity change)
-    if (rs.projection(cs.recordedContacts(), dt, contact.rigid, s.rigid_F)) {
-      response(s.rigid_F, s.dv);
-      s.r.model.integrate(s.q, s.dv, 1.0, s.q);
-    }
+    if (lift) s.r.model.integrate(s.q, s.dq, 1.0, s.q);
     rs.remember(cs.recordedContacts());
     const int bad = firstNonFinite(s.q);
     if (bad >= 0) fail("integration gave a non-finite configuration", dofOfCoordinate(s.r.model, bad));
