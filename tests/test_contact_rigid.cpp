@@ -359,7 +359,8 @@ void expectIslandsMatchTheDenseScene(std::mt19937& rng, const std::vector<std::p
     for (int s = 0; s < n; ++s) {
       const bool ground = contacts[isl.contact(s)].other < 0;
       mu[s] = ground ? g.friction : set.friction;
-      b[s] = wm[3 * s] < 0.0 ? -(ground ? g.restitution : 0.0) * wm[3 * s] : 0.0;
+      const double e = ground ? g.restitution : 0.0;  // the impact target (docs/contact.md)
+      b[s] = wm[3 * s] < 0.0 ? std::max(0.0, w0[3 * s] - (1.0 + e) * wm[3 * s]) : 0.0;
     }
     const PgsStats st = projectedGaussSeidel(G, w0, b, mu, n, p.max_iterations, p.tolerance, lambda);
     const double lscale = std::max(1e-3, lambda.cwiseAbs().maxCoeff());
