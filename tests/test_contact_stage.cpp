@@ -762,7 +762,8 @@ TEST(ContactPhysics, HundredHumansDroppedInAHeap) {
   // The rigid run takes the same 100 humans (4 humans in two layers of 2 under AddressSanitizer):
   // G and PGS per contact island (islands.hpp; up to 251 contacts, the largest island 37), 0.92 s
   // CPU for the 300 steps (8.1 s with one dense block for the scene; 25 humans: 0.16 s, 0.41 s
-  // before). Every limit pivot is still a solve of the whole scene (up to 71 solves a step).
+  // before). The limit pivots flip one violator per human at once: up to 6 solves a step (71
+  // with one violator of the whole scene a solve).
   // Its contacts are recorded at the depth they were found at, before the step lifts them:
   // at most the slop plus h |v_n| for a contact that opened in the step -- below 2 x slop + h 2 m/s
   // = 2 mm (1.29 mm seen).

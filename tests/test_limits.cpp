@@ -1,4 +1,5 @@
-// Range-of-motion limit active set: engage with the slack, pivot (release pulling limits, hold leaving ones) (limits.hpp).
+// Range-of-motion limit active set: engage with the slack, pivot (release pulling limits, hold leaving ones; one
+// least-index flip per tree) (limits.hpp).
 #include <gtest/gtest.h>
 
 #include "core/control/limits.hpp"
@@ -97,4 +98,42 @@ TEST(Limits, PivotFlipsOneViolatorAtATimeInDofOrder) {
   EXPECT_TRUE(t.prescribed[8]);
   EXPECT_EQ(limits.side(8), 1);
   EXPECT_DOUBLE_EQ(t.qdd[8], law_up);
+}
+
+// Two trees (two humans of a scene): their limits form independent LCPs (M^-1 is
+// block-diagonal), so one pivot flips the least-index violator of each tree -- the sequence each
+// tree would have alone -- and leaves each tree's later violators for the next pivot.
+TEST(Limits, PivotFlipsTheLeastIndexViolatorOfEveryTreeAtOnce) {
+  const Model one = limitedHumanoid();
+  Model other = limitedHumanoid();  // the second tree's names made unique (concatenate checks)
+  for (auto* names : {&other.body_names, &other.joint_names, &other.dof_names})
+    for (std::string& n : *names) n = "b/" + n;
+  const Model m = Model::concatenate({limitedHumanoid(), other});
+  const int n1 = one.nv;  // tree 1's DOF d is n1 + d
+  LimitActiveSet limits(m);
+  VecX q = m.neutral();
+  for (int d : {7, 8, n1 + 9, n1 + 10}) q[m.qIndexOfDof(d)] = 0.6;  // all at their upper bounds
+  DofTargets t(m.nv);
+  const double Tl = 0.002;
+  ASSERT_EQ(limits.engage(m, q, VecX::Zero(m.nv), Tl, t), 4);
+  const double law = -(0.6 - 0.5) / (Tl * Tl);
+  VecX tau = VecX::Zero(m.nv), qdd = VecX::Constant(m.nv, law);
+  for (int d : {7, 8, n1 + 9, n1 + 10}) tau[d] = 1.0;  // every held limit pulls
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
+  EXPECT_FALSE(t.prescribed[7]);       // tree 0: its least-index violator
+  EXPECT_TRUE(t.prescribed[8]);        //         its next one waits
+  EXPECT_FALSE(t.prescribed[n1 + 9]);  // tree 1: its least-index violator, in the same pivot
+  EXPECT_TRUE(t.prescribed[n1 + 10]);
+  qdd[7] = qdd[n1 + 9] = law - 1.0;  // re-solved: the released ones move inward
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
+  EXPECT_FALSE(t.prescribed[8]);
+  EXPECT_FALSE(t.prescribed[n1 + 10]);
+  qdd[8] = qdd[n1 + 10] = law - 1.0;
+  EXPECT_FALSE(limits.pivot(qdd, tau, t));
+  // Only tree 1 violates: tree 0 is left alone.
+  qdd[n1 + 9] = law + 1.0;  // released, now leaving faster than its law
+  EXPECT_TRUE(limits.pivot(qdd, tau, t));
+  EXPECT_TRUE(t.prescribed[n1 + 9]);
+  EXPECT_FALSE(t.prescribed[7]);
+  EXPECT_FALSE(t.prescribed[8]);
 }

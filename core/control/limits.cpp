@@ -1,12 +1,22 @@
 #include "core/control/limits.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace anthrodyn {
 
 LimitActiveSet::LimitActiveSet(const Model& model)
-    : coordinate_(model.nv, -1), candidate_(model.nv, 0), held_(model.nv, 0), law_(VecX::Zero(model.nv)) {
+    : coordinate_(model.nv, -1),
+      candidate_(model.nv, 0),
+      held_(model.nv, 0),
+      law_(VecX::Zero(model.nv)),
+      group_(model.nv, 0) {
   for (int k = 0; k < model.nv; ++k) coordinate_[k] = model.qIndexOfDof(k);
+  const std::vector<int> groups = treeGroups(model);
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+    for (int i = groups[g]; i < groups[g + 1]; ++i)
+      for (int d = 0; d < model.joints[i].nv; ++d) group_[model.idx_v[i] + d] = static_cast<int>(g);
+  flipped_.assign(groups.size() > 1 ? groups.size() - 1 : 1, 0);
 }
 
 int LimitActiveSet::engage(const Model& model, const VecX& q, const VecX& v, double Tl, DofTargets& targets) {
@@ -36,25 +46,28 @@ int LimitActiveSet::engage(const Model& model, const VecX& q, const VecX& v, dou
 }
 
 bool LimitActiveSet::pivot(const VecX& qdd_solved, const VecX& tau_solved, DofTargets& targets) {
+  std::fill(flipped_.begin(), flipped_.end(), 0);
+  bool any = false;
   for (std::size_t k = 0; k < candidate_.size(); ++k) {
     const int s = candidate_[k];
-    if (!s) continue;
+    if (!s || flipped_[group_[k]]) continue;  // one flip per group: its least-index violator
     if (held_[k]) {
       // A limit can only push: its constraint force must point inward (s lambda <= 0).
-      if (s * (tau_solved[k] - targets.tau[k]) > 0.0) {
-        held_[k] = 0;
-        targets.prescribed[k] = 0;
-        return true;
-      }
+      if (!(s * (tau_solved[k] - targets.tau[k]) > 0.0)) continue;
+      held_[k] = 0;
+      targets.prescribed[k] = 0;
     } else if (s * (qdd_solved[k] - law_[k]) > 1e-9 * (1.0 + std::abs(law_[k]))) {
       // Released, but now leaving faster than the law allows: it must be held after all.
       held_[k] = 1;
       targets.prescribed[k] = 1;
       targets.qdd[k] = law_[k];
-      return true;
+    } else {
+      continue;
     }
+    flipped_[group_[k]] = 1;
+    any = true;
   }
-  return false;
+  return any;
 }
 
 }  // namespace anthrodyn

@@ -22,9 +22,13 @@ constexpr double kLimitSlackV = 1e-6;  ///< [rad/s or m/s]
 /// Which candidates hold is a linear complementarity problem (LCP): a held limit can only
 /// push (its constraint force points inward), a released one must not leave faster than
 /// its law (its acceleration, outward, at most the law's). engage() holds every candidate;
-/// each pivot() after a solve flips one violator; the solve is repeated until pivot() finds
-/// none. The flip is by Murty's least-index rule, which terminates for a positive-definite
-/// LCP matrix (here K = (M^-1) restricted to the candidates: distinct DOFs of a tree).
+/// each pivot() after a solve flips one violator per group of trees; the solve is repeated
+/// until pivot() finds none. The flip is by Murty's least-index rule, which terminates for a
+/// positive-definite LCP matrix (here K = (M^-1) restricted to the candidates: distinct DOFs
+/// of a tree). K is block-diagonal over the groups (treeGroups: the humans of a scene), so each
+/// group is its own LCP: flipping the least-index violator of every group in the same pass
+/// gives each group exactly the pivot sequence it would have alone, and a scene needs as many
+/// solves as its most pivoting human instead of the sum over humans.
 /// Releasing all pulling limits at once instead (one pass) is not enough when candidates
 /// are coupled: releasing one changes what the others need, and a released DOF could then
 /// accelerate outward beyond its bound unchecked (SimulatorControl.LimitsAreNeverExceeded...).
@@ -38,12 +42,13 @@ class LimitActiveSet {
   /// previous active set first. Returns the number engaged (the candidates). No allocation.
   int engage(const Model& model, const VecX& q, const VecX& v, double Tl, DofTargets& targets);
 
-  /// One least-index pivot after a solve with accelerations qdd_solved and generalized
-  /// forces tau_solved: the first candidate (in DOF order) that violates complementarity is
-  /// flipped -- a held limit whose constraint force tau_solved - targets.tau pulls (positive
-  /// at an upper bound, negative at a lower) is released; a released one whose acceleration
-  /// leaves faster than its law (beyond a rounding tolerance) is held again. Returns true if
-  /// one was flipped (the evaluation must be solved again). No allocation.
+  /// One least-index pivot per group of trees after a solve with accelerations qdd_solved
+  /// and generalized forces tau_solved: in each group the first candidate (in DOF order) that
+  /// violates complementarity is flipped -- a held limit whose constraint force tau_solved -
+  /// targets.tau pulls (positive at an upper bound, negative at a lower) is released; a
+  /// released one whose acceleration leaves faster than its law (beyond a rounding tolerance)
+  /// is held again. Returns true if any was flipped (the evaluation must be solved again).
+  /// No allocation.
   bool pivot(const VecX& qdd_solved, const VecX& tau_solved, DofTargets& targets);
 
   /// +1 upper bound active (held), -1 lower, 0 none.
@@ -54,6 +59,8 @@ class LimitActiveSet {
   std::vector<signed char> candidate_;  ///< nv: +1 beyond the upper bound, -1 the lower, 0 none
   std::vector<char> held_;            ///< nv: the candidate's limit is held (prescribed)
   VecX law_;                          ///< nv: the law's acceleration of each candidate
+  std::vector<int> group_;            ///< nv: the group of trees (treeGroups) of the DOF's body
+  std::vector<char> flipped_;         ///< per group: flipped in this pivot()
 };
 
 }  // namespace anthrodyn
