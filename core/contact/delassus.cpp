@@ -40,12 +40,9 @@ ArticulatedDelassus::ArticulatedDelassus(const Model& model)
       zero_tau_(VecX::Zero(model.nv)),
       qdd_(VecX::Zero(model.nv)),
       mark_(model.nbodies(), 0),
-      group_of_(model.nbodies(), 0) {
+      group_of_(bodyGroups(model)),
+      side_start_(treeGroups(model).size(), 0) {
   needed_.reserve(model.nbodies());
-  const std::vector<int> groups = treeGroups(model);
-  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
-    for (int i = groups[g]; i < groups[g + 1]; ++i) group_of_[i] = static_cast<int>(g);
-  side_start_.assign(groups.size(), 0);
 }
 
 void ArticulatedDelassus::reserve(int n) {

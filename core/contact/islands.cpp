@@ -4,11 +4,8 @@
 
 namespace anthrodyn {
 
-ContactIslands::ContactIslands(const Model& model) : group_of_(model.nbodies(), 0), start_(1, 0), offset_(1, 0) {
-  const std::vector<int> groups = treeGroups(model);
-  const int ng = static_cast<int>(groups.size()) - 1;
-  for (int g = 0; g < ng; ++g)
-    for (int i = groups[g]; i < groups[g + 1]; ++i) group_of_[i] = g;
+ContactIslands::ContactIslands(const Model& model) : group_of_(bodyGroups(model)), start_(1, 0), offset_(1, 0) {
+  const int ng = static_cast<int>(treeGroups(model).size()) - 1;
   up_.assign(ng, 0);
   label_.assign(ng, -1);
 }

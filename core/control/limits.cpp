@@ -12,11 +12,10 @@ LimitActiveSet::LimitActiveSet(const Model& model)
       law_(VecX::Zero(model.nv)),
       group_(model.nv, 0) {
   for (int k = 0; k < model.nv; ++k) coordinate_[k] = model.qIndexOfDof(k);
-  const std::vector<int> groups = treeGroups(model);
-  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
-    for (int i = groups[g]; i < groups[g + 1]; ++i)
-      for (int d = 0; d < model.joints[i].nv; ++d) group_[model.idx_v[i] + d] = static_cast<int>(g);
-  flipped_.assign(groups.size() > 1 ? groups.size() - 1 : 1, 0);
+  const std::vector<int> body_group = bodyGroups(model);
+  for (int i = 0; i < model.nbodies(); ++i)
+    for (int d = 0; d < model.joints[i].nv; ++d) group_[model.idx_v[i] + d] = body_group[i];
+  flipped_.assign(std::max<std::size_t>(treeGroups(model).size() - 1, 1), 0);
 }
 
 int LimitActiveSet::engage(const Model& model, const VecX& q, const VecX& v, double Tl, DofTargets& targets) {

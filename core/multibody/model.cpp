@@ -100,6 +100,14 @@ std::vector<int> treeGroups(const Model& model) {
   return groups;
 }
 
+std::vector<int> bodyGroups(const Model& model) {
+  const std::vector<int> groups = treeGroups(model);
+  std::vector<int> of(model.nbodies(), 0);
+  for (std::size_t g = 0; g + 1 < groups.size(); ++g)
+    for (int i = groups[g]; i < groups[g + 1]; ++i) of[i] = static_cast<int>(g);
+  return of;
+}
+
 Model Model::concatenate(std::vector<Model> parts) {
   Model m;
   if (!parts.empty()) m.gravity = parts.front().gravity;

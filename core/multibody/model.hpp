@@ -32,6 +32,8 @@ class Model;
 /// the group); g starts with 0 and ends with nbodies. Data::groups (the O(N) recursions run
 /// one group at a time) and reduceModel (one group at a time) use it.
 std::vector<int> treeGroups(const Model& model);
+/// The group (treeGroups index) of every body: nbodies entries.
+std::vector<int> bodyGroups(const Model& model);
 
 class Model {
  public:
