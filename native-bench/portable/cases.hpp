@@ -18,8 +18,8 @@
 //                                  is total and fixed; the cost is then linear in K.
 //   Step_Euler, Step_RK4           one Simulator::step (dt = 1 ms, ABA, no gravity, limits
 //                                  off, every root moving up at 0.5 m/s: no contact or limit
-//                                  events, so every step costs the same; reset to the start
-//                                  state every 1000 steps)
+//                                  events, so every step costs the same; the reduced model
+//                                  is built before the first timed step)
 #pragma once
 
 #include <cstdlib>
@@ -151,21 +151,16 @@ struct StepCase : Case {
     // drifts into an Euler-joint gimbal lock after ~1e5 Euler steps and the NaN guard stops it.)
     for (int h = 0; h < K; ++h) v0[kHumanDofs * h + 5] = 0.5;
     sim.setState(sim.q(), v0);
+    // setState (like reset and every lock change) leaves the reduced model to be rebuilt by
+    // the next step: build it here, or the first timed call pays it (at K = 1000 a rebuild
+    // costs about 30 steps, and a repetition of ~200 steps at that K timed it as +60 %).
+    sim.step(0);
   }
-  // Back to the initial state every 1000 steps (1 s of simulated time; the reset costs
-  // well under 0.1% of the steps): the timed state stays bounded however long the harness
-  // runs.
-  void run() override {
-    sim.step(1);
-    if (++steps_ == 1000) {
-      sim.reset();
-      steps_ = 0;
-    }
-  }
+  // No periodic reset (it rebuilt the reduced model too): the motion is a uniform
+  // translation (no gravity, forces or joint motion), so the joint state stays where it is
+  // and only the root heights grow, 0.5 mm a step, which no step's cost depends on.
+  void run() override { sim.step(1); }
   const double* out() const override { return sim.q().data(); }
-
- private:
-  int steps_ = 0;
 };
 
 inline int suffixInt(const std::string& name, const std::string& prefix) {
