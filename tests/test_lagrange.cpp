@@ -196,6 +196,63 @@ TEST(Lagrange, MatchesAbaOnHumanoidAndHuman) {
   compareWithAba(buildHuman(HumanParams{}), rng, "human");
 }
 
+// A scene of different humans (a forest of three floating trees): accelerations, joint
+// forces and torques = ABA + RNEA of the whole scene; prescribed DOFs in two of the humans.
+TEST(Lagrange, ASceneOfDifferentHumansMatchesAbaAndRnea) {
+  const Model model = buildScene({HumanParams{}, HumanParams{"female", 60, 1.62, 58, "default"},
+                                  HumanParams{"male", 25, 1.88, 92, "default"}});
+  ASSERT_EQ(Data(model).groups.size(), 4u);
+  std::mt19937 rng(23);
+  compareWithAba(model, rng, "three humans");
+  // Prescribed DOFs (joint DOFs of humans 1 and 2) meet their targets; RNEA of the result
+  // needs jointTorques().
+  Data d(model);
+  LagrangeDynamics lag(model);
+  const VecX q = model.randomConfiguration(rng);
+  const VecX v = test::randomVector(rng, model.nv);
+  const VecX tau = test::randomVector(rng, model.nv, 10.0);
+  std::vector<int> dofs;
+  for (int k = kHumanDofs + 7; k < model.nv; k += 5) dofs.push_back(k);
+  for (int k : dofs) lag.prescribeAcceleration(k, 0.05 * (k % 13) - 0.3);
+  const VecX a = lag.forwardDynamics(model, q, v, tau);
+  for (int k : dofs) EXPECT_NEAR(a[k], 0.05 * (k % 13) - 0.3, 1e-9 * (1.0 + a.norm())) << "dof " << k;
+  EXPECT_LT(relDiff(rnea(model, d, q, v, a), lag.jointTorques()), 1e-8);
+  // Human 0 has no prescribed DOF: its accelerations are ABA's at the prescribed scene's state
+  // (the humans do not interact).
+  const VecX a0 = aba(model, d, q, v, tau);
+  EXPECT_LT(relDiff(VecX(a.head(kHumanDofs)), VecX(a0.head(kHumanDofs))), 1e-9);
+}
+
+// An extra row between two humans couples their trees (Faure's Schur complement spans both).
+TEST(Lagrange, HandsOfTwoHumansJoinedMatchDenseKkt) {
+  const Model model = buildScene({HumanParams{}, HumanParams{"female", 40, 1.68, 62, "default"}});
+  const int rh = model.bodyIndex("h0/r_hand"), lh = model.bodyIndex("h1/l_hand");
+  ASSERT_GE(rh, 0);
+  ASSERT_GE(lh, 0);
+  LagrangeDynamics lag(model);
+  lag.setBaumgarte({0.0, 0.0});
+  const Vec3 p(0.0, 0.0, -0.08);
+  lag.addLoopPoint(rh, p, lh, p);
+  std::mt19937 rng(43);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VecX q = model.randomConfiguration(rng);
+    const VecX v = test::randomVector(rng, model.nv);
+    const VecX tau = test::randomVector(rng, model.nv, 10.0);
+    VecX qdd_ref, lam_ref;
+    denseKkt(model, q, v, tau, {{rh, lh, p, p, false, 7u}}, qdd_ref, lam_ref);
+    const VecX qdd = lag.forwardDynamics(model, q, v, tau);
+    EXPECT_LT(relDiff(qdd, qdd_ref), 1e-10) << "trial " << trial;
+    EXPECT_LT(relDiff(lag.constraintForces(), lam_ref), 1e-10) << "trial " << trial;
+  }
+  // Removed: the humans are independent again, and the result is ABA's.
+  lag.clearConstraints();
+  Data d(model);
+  const VecX q = model.randomConfiguration(rng);
+  const VecX v = test::randomVector(rng, model.nv);
+  const VecX tau = test::randomVector(rng, model.nv, 10.0);
+  EXPECT_LT(relDiff(lag.forwardDynamics(model, q, v, tau), aba(model, d, q, v, tau)), 1e-9);
+}
+
 TEST(Lagrange, RejectsBadInput) {
   const Model model = makeHumanoidTree();
   LagrangeDynamics lag(model);
