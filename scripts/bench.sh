@@ -6,7 +6,7 @@
 # 1. builds the native Release benchmarks (build-bench/: anthrodyn_bench + the portable
 #    harness native-bench/portable/bench.cpp against the same core library and flags) and,
 #    if emscripten is installed, the portable harness as WebAssembly (build-wasm-bench/:
-#    scalar, and -msimd128 unless BENCH_SIMD=0);
+#    the module's build, -msimd128, and a scalar build beside it unless BENCH_SCALAR=0);
 # 2. runs the Google Benchmark cases Fig1/* and Scale/* (native-bench/bench_scaling.cpp) ->
 #    DIR/bench.json, and Contact/* (native-bench/bench_contact.cpp) -> DIR/contact.json; native-bench/fig1.mjs -> DIR/fig1.csv, DIR/fig1.svg, DIR/fig1_fit.json;
 # 3. runs the portable harness natively and under Node -> DIR/portable_*.jsonl, and ours
@@ -93,7 +93,7 @@ if command -v emcmake >/dev/null && command -v emcc >/dev/null && command -v nod
       -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
   wasm_targets=(anthrodyn_portable_bench anthrodyn_wasm)  # anthrodyn_wasm: the module, for the MuJoCo case
-  if [ "${BENCH_SIMD:-1}" != 0 ]; then wasm_targets+=(anthrodyn_portable_bench_simd); fi
+  if [ "${BENCH_SCALAR:-1}" != 0 ]; then wasm_targets+=(anthrodyn_portable_bench_scalar); fi
   cmake --build $WASM_BUILD -j"$JOBS" --target "${wasm_targets[@]}"
   WASM=1
 else
@@ -123,14 +123,14 @@ node native-bench/fig1.mjs "$OUT/bench.json" "$OUT/fig1.csv" "$OUT/fig1.svg" "$O
 
 stage "portable harness, native"
 "$PORTABLE_NATIVE" "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_native.jsonl" || fail=1
-rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_simd.jsonl" "$OUT/portable_mujoco.jsonl"
+rm -f "$OUT/portable_wasm.jsonl" "$OUT/portable_wasm_scalar.jsonl" "$OUT/portable_mujoco.jsonl"
 if [ "$WASM" = 1 ]; then
   stage "portable harness, WebAssembly under Node $(node --version)"
   node $WASM_BUILD/wasm/anthrodyn_portable_bench.js "${PORTABLE_ARGS[@]}" | tee "$OUT/portable_wasm.jsonl" || fail=1
-  if [ -f $WASM_BUILD/wasm/anthrodyn_portable_bench_simd.js ] && [ "${BENCH_SIMD:-1}" != 0 ]; then
-    stage "portable harness, WebAssembly -msimd128"
-    node $WASM_BUILD/wasm/anthrodyn_portable_bench_simd.js "${PORTABLE_ARGS[@]}" --label wasm_simd128 \
-      | tee "$OUT/portable_wasm_simd.jsonl" || fail=1
+  if [ -f $WASM_BUILD/wasm/anthrodyn_portable_bench_scalar.js ] && [ "${BENCH_SCALAR:-1}" != 0 ]; then
+    stage "portable harness, WebAssembly without SIMD"
+    node $WASM_BUILD/wasm/anthrodyn_portable_bench_scalar.js "${PORTABLE_ARGS[@]}" --label wasm_scalar \
+      | tee "$OUT/portable_wasm_scalar.jsonl" || fail=1
   fi
   if [ -f node_modules/@mujoco/mujoco/mujoco.wasm ]; then
     stage "ours against MuJoCo's WebAssembly build (@mujoco/mujoco) under Node"

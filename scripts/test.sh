@@ -51,7 +51,7 @@ fi
 # Reuses build/ and build-wasm/, so only the two harness programs are compiled here. No
 # timing is asserted (speed targets live in native-bench/, docs/benchmarks.md).
 stage "benchmark smoke (scripts/bench.sh --quick)"
-BENCH_NATIVE_BUILD=build BENCH_WASM_BUILD=build-wasm BENCH_SIMD=0 JOBS="$JOBS" \
+BENCH_NATIVE_BUILD=build BENCH_WASM_BUILD=build-wasm BENCH_SCALAR=0 JOBS="$JOBS" \
   scripts/bench.sh --quick --out build/bench-quick
 
 stage "all test stages passed"

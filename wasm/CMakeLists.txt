@@ -8,12 +8,12 @@
 # catches must use the same exception model. Core sources that need libraries missing
 # under Emscripten (tinyxml2: the URDF reader) are left out.
 #
-# ANTHRODYN_WASM_SIMD (default OFF; issue 17): compile the module and its core with
-# -msimd128 (128-bit WebAssembly SIMD: every current browser, Node >= 16), which turns on the
-# f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp. Off by default until a quiet
-# machine shows the gain: docs/benchmarks.md "WASM against native" has the numbers so far
-# (end to end within the noise of a loaded machine; the kernels alone faster). The web
-# tests (scripts/web.sh test) pass with it ON.
+# ANTHRODYN_WASM_SIMD (default ON since issue 17's measurement): compile the module and its
+# core with -msimd128 (128-bit WebAssembly SIMD: Chrome/Edge >= 91, Firefox >= 89, Safari >=
+# 16.4, Node >= 16), which turns on the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp.
+# The cases that run them take 0.82-0.86 of the scalar build's time, the others 0.96-1.03
+# (docs/benchmarks.md "WASM against native"). A browser without SIMD cannot compile the
+# module: web/bridge.js checks first and says so. OFF builds the scalar module.
 
 file(GLOB_RECURSE _core_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/*.cpp)
 set(ANTHRODYN_WASM_CORE_SOURCES "")
@@ -27,8 +27,9 @@ foreach(_src IN LISTS _core_sources)
   endif()
 endforeach()
 
-option(ANTHRODYN_WASM_SIMD "Compile the WebAssembly module and its core with -msimd128" OFF)
-set(ANTHRODYN_WASM_FLAGS -fwasm-exceptions)
+option(ANTHRODYN_WASM_SIMD "Compile the WebAssembly module and its core with -msimd128" ON)
+set(ANTHRODYN_WASM_BASE_FLAGS -fwasm-exceptions)  # without SIMD: the scalar comparison build below
+set(ANTHRODYN_WASM_FLAGS ${ANTHRODYN_WASM_BASE_FLAGS})
 if(ANTHRODYN_WASM_SIMD)
   list(APPEND ANTHRODYN_WASM_FLAGS -msimd128)
 endif()
@@ -78,10 +79,9 @@ target_link_options(anthrodyn_wasm PRIVATE
 # scripts/bench.sh): the same core library and flags as the module above (-O3,
 # -fwasm-exceptions, no pthreads), as a plain Node program (ENVIRONMENT=node, not
 # MODULARIZE): `node anthrodyn_portable_bench.js [--quick]`. Not part of `all`.
-# anthrodyn_portable_bench_simd: the same with the core recompiled with -msimd128 (WASM
-# SIMD: the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp, and LLVM's
-# auto-vectorisation elsewhere; Eigen 3.4.0 has no WASM SIMD packet path), to see what
-# 128-bit SIMD buys; the module itself stays scalar unless ANTHRODYN_WASM_SIMD=ON.
+# anthrodyn_portable_bench_scalar: the same with the core recompiled without -msimd128 (no
+# f64x2 kernels, no auto-vectorisation; Eigen 3.4.0 has no WASM SIMD packet path either way),
+# to see what 128-bit SIMD buys the module.
 # The repository's package.json says "type": "module"; this CommonJS program needs the
 # build directory to say otherwise (anthrodyn.mjs is an ES module by its suffix either way).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/package.json "{ \"type\": \"commonjs\" }\n")
@@ -96,15 +96,17 @@ target_compile_options(anthrodyn_portable_bench PRIVATE ${ANTHRODYN_WARNINGS})
 set_target_properties(anthrodyn_portable_bench PROPERTIES SUFFIX ".js")
 target_link_options(anthrodyn_portable_bench PRIVATE ${_bench_link_flags})
 
-add_library(anthrodyn_core_wasm_simd STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
-target_include_directories(anthrodyn_core_wasm_simd PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(anthrodyn_core_wasm_simd SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
-target_compile_options(anthrodyn_core_wasm_simd PUBLIC ${ANTHRODYN_WASM_FLAGS} -msimd128)
-add_executable(anthrodyn_portable_bench_simd EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
-target_link_libraries(anthrodyn_portable_bench_simd PRIVATE anthrodyn_core_wasm_simd)
-target_compile_options(anthrodyn_portable_bench_simd PRIVATE ${ANTHRODYN_WARNINGS})
-set_target_properties(anthrodyn_portable_bench_simd PROPERTIES SUFFIX ".js")
-target_link_options(anthrodyn_portable_bench_simd PRIVATE ${_bench_link_flags} -msimd128)
+set(_bench_scalar_link_flags ${_bench_link_flags})
+list(REMOVE_ITEM _bench_scalar_link_flags -msimd128)
+add_library(anthrodyn_core_wasm_scalar STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
+target_include_directories(anthrodyn_core_wasm_scalar PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(anthrodyn_core_wasm_scalar SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
+target_compile_options(anthrodyn_core_wasm_scalar PUBLIC ${ANTHRODYN_WASM_BASE_FLAGS})
+add_executable(anthrodyn_portable_bench_scalar EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
+target_link_libraries(anthrodyn_portable_bench_scalar PRIVATE anthrodyn_core_wasm_scalar)
+target_compile_options(anthrodyn_portable_bench_scalar PRIVATE ${ANTHRODYN_WARNINGS})
+set_target_properties(anthrodyn_portable_bench_scalar PROPERTIES SUFFIX ".js")
+target_link_options(anthrodyn_portable_bench_scalar PRIVATE ${_bench_scalar_link_flags})
 
 # The -msimd128 kernels of core/algorithms/aba_kernels_simd128.hpp against the scalar
 # reference (kernels::scalar), in WebAssembly (issue 17; tests/web/kernels_check.cpp):

@@ -4,6 +4,7 @@
 // it is ready.
 import createAnthrodyn from './wasm/anthrodyn.mjs';
 import { PhysicsHost } from './physics_host.js';
+import { loadError } from './wasm_features.js';
 
 const early = [];
 let host = null;
@@ -13,4 +14,4 @@ createAnthrodyn()
     host = new PhysicsHost(M, (msg, transfer) => self.postMessage(msg, transfer || []));
     for (const m of early.splice(0)) host.handle(m);
   })
-  .catch((e) => self.postMessage({ type: 'error', message: `physics worker: ${e && e.message ? e.message : e}` }));
+  .catch((e) => self.postMessage({ type: 'error', message: loadError(e) }));

@@ -94,23 +94,25 @@ if (gb.size) {
 
 // ---- WASM against native ---------------------------------------------------------------------
 const jsonl = (f) => (read(f) ?? '').split('\n').filter((l) => l.trim().startsWith('{')).map((l) => JSON.parse(l));
-const native = jsonl('portable_native.jsonl'), wasm = jsonl('portable_wasm.jsonl'), simd = jsonl('portable_wasm_simd.jsonl');
-for (const r of [...native, ...wasm, ...simd])
+const native = jsonl('portable_native.jsonl'), wasm = jsonl('portable_wasm.jsonl'), scalar = jsonl('portable_wasm_scalar.jsonl');
+for (const r of [...native, ...wasm, ...scalar])
   if (r.error) {
     console.error(`error: ${r.label} ${r.case} K=${r.K}: ${r.error}`);
     ++errors;
   }
 const key = (r) => `${r.case}/${r.K}`;
 const W = new Map(wasm.filter((r) => !r.error).map((r) => [key(r), r]));
-const S = new Map(simd.filter((r) => !r.error).map((r) => [key(r), r]));
+const S = new Map(scalar.filter((r) => !r.error).map((r) => [key(r), r]));
 lines.push('## WASM against native (portable harness: median CPU time of one call)');
 lines.push('');
 if (!wasm.length) {
   lines.push('WASM part skipped (emscripten not installed).');
 } else {
-  const withSimd = S.size > 0;
-  lines.push(`| case | K | native | wasm | wasm/native |${withSimd ? ' wasm -msimd128 | simd/native |' : ''}`);
-  lines.push(`|---|---:|---:|---:|---:|${withSimd ? '---:|---:|' : ''}`);
+  // wasm: the module's build (-msimd128 unless configured with ANTHRODYN_WASM_SIMD=OFF);
+  // scalar: the same core without SIMD, beside it (BENCH_SCALAR=0 skips it)
+  const withScalar = S.size > 0;
+  lines.push(`| case | K | native | wasm | wasm/native |${withScalar ? ' wasm scalar | scalar/native |' : ''}`);
+  lines.push(`|---|---:|---:|---:|---:|${withScalar ? '---:|---:|' : ''}`);
   const ratios = [], sratios = [];
   for (const n of native.filter((r) => !r.error)) {
     const w = W.get(key(n)), s = S.get(key(n));
@@ -118,13 +120,13 @@ if (!wasm.length) {
     ratios.push(w.ns / n.ns);
     if (s) sratios.push(s.ns / n.ns);
     lines.push(`| ${n.case} | ${n.K} | ${fmt(n.ns)} | ${fmt(w.ns)} | ${(w.ns / n.ns).toFixed(2)} |` +
-      (withSimd ? ` ${s ? fmt(s.ns) : '–'} | ${s ? (s.ns / n.ns).toFixed(2) : '–'} |` : ''));
+      (withScalar ? ` ${s ? fmt(s.ns) : '–'} | ${s ? (s.ns / n.ns).toFixed(2) : '–'} |` : ''));
   }
   const gmean = (a) => Math.exp(a.reduce((x, y) => x + Math.log(y), 0) / a.length);
   lines.push('');
   lines.push(`wasm/native: geometric mean ${gmean(ratios).toFixed(2)}, range ${Math.min(...ratios).toFixed(2)}–${Math.max(...ratios).toFixed(2)}; ` +
-    `target ≤ 1.6 on every case ${yes(Math.max(...ratios) <= 1.6)}` +
-    (sratios.length ? `; with -msimd128: geometric mean ${gmean(sratios).toFixed(2)}, range ${Math.min(...sratios).toFixed(2)}–${Math.max(...sratios).toFixed(2)}` : '') + '.');
+    `target ≤ 1.4 on every case ${yes(Math.max(...ratios) <= 1.4)}` +
+    (sratios.length ? `; scalar build: geometric mean ${gmean(sratios).toFixed(2)}, range ${Math.min(...sratios).toFixed(2)}–${Math.max(...sratios).toFixed(2)}` : '') + '.');
 }
 lines.push('');
 
