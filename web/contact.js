@@ -28,17 +28,55 @@ function onTop(obj) {
   obj.renderOrder = 10;
 }
 
-const _dir = new THREE.Vector3();
-/// Point an ArrowHelper from p along f, `mPerN` metres per newton (at least 5 cm); hidden when
-/// |f| <= minForce or p is not finite. Returns whether it is shown. (Shared with mocap.js.)
-export function setForceArrow(arrow, px, py, pz, fx, fy, fz, mPerN, minForce) {
-  const n = Math.hypot(fx, fy, fz);
-  const ok = n > minForce && Number.isFinite(n) && Number.isFinite(px) && Number.isFinite(py) && Number.isFinite(pz);
+const HEAD_LENGTH = 0.1, HEAD_WIDTH = 0.06; // [m]
+
+/// A force arrow for setForceArrow: a THREE.ArrowHelper (shaft + cone, 10 cm by 6 cm head) whose
+/// matrices setForceArrow writes itself (matrixAutoUpdate off; the shaft and the cone have it off
+/// already). Hidden until set. (Shared with mocap.js.)
+export function makeForceArrow(color) {
+  const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(), 1, color, HEAD_LENGTH, HEAD_WIDTH);
+  arrow.matrixAutoUpdate = false;
+  arrow.updateMatrix();
+  arrow.visible = false;
+  return arrow;
+}
+
+/// Point an arrow of makeForceArrow from the point at P[p..p+2] along the force at F[f..f+2],
+/// s.mPerN metres per newton (at least 5 cm); hidden when |force| <= s.minForce or the point is not
+/// finite. Returns whether it is shown. The same placement as ArrowHelper.setDirection and
+/// setLength (the shortest rotation of +y onto the force), written straight into the matrices:
+/// per frame this allocates nothing (no double crosses a call, no three.js temporaries; the
+/// arguments are arrays, offsets and one object). (Shared with mocap.js.)
+export function setForceArrow(arrow, P, p, F, f, s) {
+  const fx = F[f], fy = F[f + 1], fz = F[f + 2], px = P[p], py = P[p + 1], pz = P[p + 2];
+  const n = Math.sqrt(fx * fx + fy * fy + fz * fz);
+  // (x - x === 0: x is finite; Number.isFinite and Math.max box a double in V8's Maglev tier)
+  const ok = n > s.minForce && n < Infinity && px - px === 0 && py - py === 0 && pz - pz === 0;
   arrow.visible = ok;
   if (!ok) return false;
-  arrow.position.set(px, py, pz);
-  arrow.setDirection(_dir.set(fx / n, fy / n, fz / n));
-  arrow.setLength(Math.max(0.05, mPerN * n), 0.1, 0.06);
+  const ux = fx / n, uy = fy / n, uz = fz / n;
+  // R e_y = u: R = c I + [v]x + v v^T / (1 + c), v = e_y x u = (uz, 0, -ux), c = uy (Rodrigues);
+  // as ArrowHelper: the identity for u ~ +y, a half turn about x for u ~ -y.
+  let r00 = 1, r01 = 0, r02 = 0, r10 = 0, r11 = 1, r12 = 0, r20 = 0, r21 = 0, r22 = 1;
+  if (uy < -0.99999) {
+    r11 = -1;
+    r22 = -1;
+  } else if (uy <= 0.99999) {
+    const vx = uz, vz = -ux, k = 1 / (1 + uy);
+    r00 = uy + vx * vx * k; r01 = -vz; r02 = vx * vz * k;
+    r10 = vz; r11 = uy; r12 = -vx;
+    r20 = vx * vz * k; r21 = vx; r22 = uy + vz * vz * k;
+  }
+  const e = arrow.matrix.elements; // column-major
+  e[0] = r00; e[1] = r10; e[2] = r20;
+  e[4] = r01; e[5] = r11; e[6] = r21;
+  e[8] = r02; e[9] = r12; e[10] = r22;
+  e[12] = px; e[13] = py; e[14] = pz;
+  arrow.matrixWorldNeedsUpdate = true; // (the renderer's updateMatrixWorld takes the children along)
+  const scaled = s.mPerN * n, length = scaled > 0.05 ? scaled : 0.05;
+  // ArrowHelper.setLength: shaft scale (1, length - head, 1); cone scale (w, head, w) at y = length
+  arrow.line.matrix.elements[5] = length - HEAD_LENGTH > 0.0001 ? length - HEAD_LENGTH : 0.0001;
+  arrow.cone.matrix.elements[13] = length;
   return true;
 }
 
@@ -53,7 +91,7 @@ export class ContactView {
     this.capacity = -1;
     this.points = null;
     this.lines = null;
-    this.feet = []; // {arrow, body, weight}
+    this.feet = []; // {arrow, body, human, weight, mPerN, minForce}
     this.bodyWeight = new Float64Array(0); // weight of each body's human [N]
     this.shown = { contacts: 0, lines: 0, footArrows: 0 };
     this.groundKey = '';
@@ -66,19 +104,19 @@ export class ContactView {
     for (let b = 0; b < model.nbodies; ++b) humanMass[model.bodyHuman[b]] += model.masses[b];
     this.bodyWeight = new Float64Array(model.nbodies);
     for (let b = 0; b < model.nbodies; ++b) this.bodyWeight[b] = humanMass[model.bodyHuman[b]] * G0;
-    this.humanWeight = Array.from(humanMass, (m) => m * G0);
+    this.humanWeight = humanMass.map((m) => m * G0); // [N] (a Float64Array)
     if (at.maxContacts !== this.capacity) this.makeContactBuffers(at.maxContacts);
     for (const f of this.feet) this.group.remove(f.arrow);
     const seen = new Map(); // feet per human so far: the colour
     this.feet = model.footBodies.map((body) => {
       const h = model.bodyHuman[body], k = seen.get(h) ?? 0;
       seen.set(h, k + 1);
-      const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, FOOT_COLORS[k % 2], 0.1, 0.06);
+      const arrow = makeForceArrow(FOOT_COLORS[k % 2]);
       onTop(arrow.line);
       onTop(arrow.cone);
-      arrow.visible = false;
       this.group.add(arrow);
-      return { arrow, body, human: h, weight: this.bodyWeight[body] };
+      const weight = this.bodyWeight[body];
+      return { arrow, body, human: h, weight, mPerN: M_PER_BODY_WEIGHT / weight, minForce: 1e-3 * weight };
     });
     this.shown.contacts = this.shown.lines = this.shown.footArrows = 0;
     this.viewer.dirty = true;
@@ -128,14 +166,16 @@ export class ContactView {
 
   /// Contacts and foot loads of one frame (view: the Float64Array, at: its offsets).
   update(view, at) {
-    const n = Math.min(view[at.contactCount], this.capacity);
+    // (indices read from the buffer are doubles: `| 0` makes them integers, else V8's Maglev tier
+    // boxes each one to index with it, an allocation per contact)
+    const n = Math.min(view[at.contactCount] | 0, this.capacity);
     const P = this.points.geometry.attributes.position.array;
     const L = this.lines.geometry.attributes.position.array;
     let lines = 0;
     for (let i = 0; i < n; ++i) {
       const o = at.contacts + at.contactStride * i; // point (3), normal (3), f_n, friction (3), body, other
       const px = view[o], py = view[o + 1], pz = view[o + 2], fn = view[o + 6];
-      const s = M_PER_BODY_WEIGHT / this.bodyWeight[view[o + 10]];
+      const s = M_PER_BODY_WEIGHT / this.bodyWeight[view[o + 10] | 0];
       P[3 * i] = px;
       P[3 * i + 1] = py;
       P[3 * i + 2] = pz;
@@ -155,8 +195,7 @@ export class ContactView {
     for (let f = 0; f < this.feet.length; ++f) {
       const o = at.feet + at.footStride * f; // body, contacts, force (3), cop (3)
       const foot = this.feet[f];
-      if (setForceArrow(foot.arrow, view[o + 5], view[o + 6], view[o + 7], view[o + 2], view[o + 3], view[o + 4],
-        M_PER_BODY_WEIGHT / foot.weight, 1e-3 * foot.weight)) ++arrows;
+      if (setForceArrow(foot.arrow, view, o + 5, view, o + 2, foot)) ++arrows;
     }
     this.shown.contacts = n;
     this.shown.lines = lines;
@@ -164,20 +203,20 @@ export class ContactView {
     this.viewer.dirty = true;
   }
 
-  /// Vertical ground force on human h's feet [N], in frame order (into out), and on all its
-  /// bodies from the ground (the return value).
+  /// Vertical ground force on human h's feet [N], in frame order, into out[0] and out[1] (NaN
+  /// for a foot it does not have), and on all its bodies from the ground into out[2].
   groundReaction(view, at, bodyHuman, h, out) {
     let k = 0;
-    for (let f = 0; f < this.feet.length && k < out.length; ++f)
+    for (let f = 0; f < this.feet.length && k < 2; ++f)
       if (this.feet[f].human === h) out[k++] = view[at.feet + at.footStride * f + 4];
-    for (; k < out.length; ++k) out[k] = NaN;
-    const n = Math.min(view[at.contactCount], this.capacity);
+    for (; k < 2; ++k) out[k] = NaN;
+    const n = Math.min(view[at.contactCount] | 0, this.capacity);
     let fz = 0;
     for (let i = 0; i < n; ++i) {
       const o = at.contacts + at.contactStride * i;
-      if (view[o + 11] < 0 && bodyHuman[view[o + 10]] === h) fz += view[o + 6] * view[o + 5] + view[o + 9];
+      if (view[o + 11] < 0 && bodyHuman[view[o + 10] | 0] === h) fz += view[o + 6] * view[o + 5] + view[o + 9];
     }
-    return fz;
+    out[2] = fz;
   }
 
   /// For the test hook.

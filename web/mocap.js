@@ -9,7 +9,7 @@
 // simulation again.
 import * as THREE from 'three';
 import uPlot from 'uplot';
-import { floorMesh, setForceArrow } from './contact.js';
+import { floorMesh, makeForceArrow, setForceArrow } from './contact.js';
 
 const REDRAW_MS = 100; // playhead redraw interval
 const ARROW_M_PER_BW = 0.8; // foot force arrows: metres per body weight
@@ -95,11 +95,11 @@ export class MocapMode {
     this.floor = floorMesh();
     this.overlay.add(this.floor);
     this.arrows = FOOT_COLORS.map((c) => {
-      const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, c, 0.1, 0.06);
-      a.visible = false;
+      const a = makeForceArrow(c);
       this.overlay.add(a);
       return a;
     });
+    this.arrowScale = { mPerN: 0, minForce: 0 }; // of the clip's human (setForceArrow)
     app.viewer.core.add(this.overlay);
   }
 
@@ -119,6 +119,8 @@ export class MocapMode {
         bodyHuman: new Array(clip.nb).fill(0),
       };
       this.clip = clip;
+      this.arrowScale.mPerN = ARROW_M_PER_BW / clip.weight;
+      this.arrowScale.minForce = 1e-3 * clip.weight;
       this.t = 0;
       this.frame = 0;
       this.enter();
@@ -235,10 +237,11 @@ export class MocapMode {
   updateArrows() {
     const c = this.clip;
     if (!c) return;
+    const L = c.layout, d = c.data, k = this.frame;
     for (let f = 0; f < 2; ++f) {
-      const a = this.arrows[f], g = this.foot(this.frame, f);
-      const ok = g.contact && setForceArrow(a, g.cop[0], g.cop[1], g.cop[2], g.force[0], g.force[1], g.force[2],
-        ARROW_M_PER_BW / c.weight, 1e-3 * c.weight);
+      const a = this.arrows[f];
+      const ok = d[L.footContact + 2 * k + f] > 0.5 &&
+        setForceArrow(a, d, L.footCop + 6 * k + 3 * f, d, L.footForce + 6 * k + 3 * f, this.arrowScale);
       if (!ok) a.visible = false;
     }
   }
