@@ -6,7 +6,8 @@
 // Frames: the worker transfers a buffer per frame. The client keeps the newest one it has
 // received (`takeFrame()` hands it to the renderer) and the one on screen; every other
 // buffer goes straight back to the worker, so a pool of a few buffers circulates and
-// nothing is allocated per frame beyond the typed-array view a transferred buffer needs.
+// nothing is allocated per frame beyond what the transfer itself makes: the browser's message
+// event and ArrayBuffer object, and the one typed-array view the page needs to read it.
 import { HEADER, MODES } from './protocol.js';
 
 /// What the mirror takes from every status message (protocol.js).
@@ -76,11 +77,16 @@ export class Frame {
     out.stretch = f[HEADER.dragStretch];
     return out;
   }
-  /// Every entry is finite where the dynamics live (energy and poses).
+  /// Every entry is finite where the dynamics live (energy and poses). (x - x is 0 for a finite
+  /// x, NaN otherwise: Number.isFinite would box every x when V8's Maglev tier inlines this.)
   finite() {
-    const f = this.view;
-    if (!Number.isFinite(f[this.at.energy])) return false;
-    for (let i = this.at.poses; i < this.at.q; ++i) if (!Number.isFinite(f[i])) return false;
+    const f = this.view, end = this.at.q;
+    const e = f[this.at.energy];
+    if (e - e !== 0) return false;
+    for (let i = this.at.poses; i < end; ++i) {
+      const x = f[i];
+      if (x - x !== 0) return false;
+    }
     return true;
   }
 }
@@ -103,6 +109,7 @@ export class PhysicsClient {
     this.newest = null; // Float64Array of the newest frame received and not yet taken
     this.shown = null; // Float64Array of the frame taken last (on screen)
     this.received = 0; // frames received
+    this.transferList = [null];
     let resolveReady, rejectReady;
     this.ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
     this.resolveReady = resolveReady;
@@ -178,7 +185,10 @@ export class PhysicsClient {
   }
 
   giveBack(view) {
-    this.port.postMessage(view.buffer, [view.buffer]);
+    const t = this.transferList; // (one array for every hand-back: postMessage only reads it)
+    t[0] = view.buffer;
+    this.port.postMessage(t[0], t);
+    t[0] = null;
   }
 
   // ---- messages from the worker -------------------------------------------------------------------

@@ -30,10 +30,12 @@ export function qLabels(model) {
   return labels;
 }
 
-/// The rows live in a ring of preallocated Float64Arrays: once it is full the oldest row's
-/// array is overwritten, so recording allocates nothing in steady state.
+/// The rows live in a ring in one Float64Array of `capacity` rows, made when the model changes
+/// (its pages are untouched, so not yet in memory, until rows are written): once it is full the
+/// oldest row is overwritten, so recording allocates nothing, from the first row on.
 export class Recorder {
   constructor() {
+    this.data = new Float64Array(0);
     this.reset(null);
   }
 
@@ -41,8 +43,12 @@ export class Recorder {
     this.model = model;
     this.rowLength = model ? 16 + model.nq + 2 * model.nv : 16;
     this.capacity = Math.max(1, Math.floor(MAX_VALUES / this.rowLength));
-    this.ring = [];
-    this.head = 0; // index in ring of the oldest row
+    const size = model ? this.capacity * this.rowLength : 0; // (no rows without a model)
+    if (this.data.length !== size) {
+      this.data = new Float64Array(0); // (the old ring can go before the new one is made)
+      this.data = new Float64Array(size);
+    }
+    this.head = 0; // ring index of the oldest row
     this.count = 0;
     this.header = model
       ? [
@@ -59,29 +65,32 @@ export class Recorder {
     let k;
     if (this.count < this.capacity) {
       k = (this.head + this.count++) % this.capacity;
-      if (!this.ring[k]) this.ring[k] = new Float64Array(this.rowLength);
     } else {
       k = this.head; // full: overwrite the oldest
       this.head = (this.head + 1) % this.capacity;
     }
-    const row = this.ring[k], f = frame.view, at = frame.at, nq = this.model.nq, nv = this.model.nv;
-    row[0] = f[at.time]; row[1] = f[at.kinetic]; row[2] = f[at.potential]; row[3] = f[at.energy];
-    for (let i = 0; i < 6; ++i) row[4 + i] = f[at.momentum + i];
+    const row = this.data, r = k * this.rowLength, f = frame.view, at = frame.at, nq = this.model.nq, nv = this.model.nv;
+    row[r] = f[at.time]; row[r + 1] = f[at.kinetic]; row[r + 2] = f[at.potential]; row[r + 3] = f[at.energy];
+    for (let i = 0; i < 6; ++i) row[r + 4 + i] = f[at.momentum + i];
     for (let i = 0; i < 3; ++i) {
-      row[10 + i] = f[at.angularMomentumCom + i];
-      row[13 + i] = f[at.com + i];
+      row[r + 10 + i] = f[at.angularMomentumCom + i];
+      row[r + 13 + i] = f[at.com + i];
     }
-    for (let i = 0; i < nq; ++i) row[16 + i] = f[at.q + i];
+    const q = r + 16, v = q + nq, tau = v + nv;
+    for (let i = 0; i < nq; ++i) row[q + i] = f[at.q + i];
     for (let i = 0; i < nv; ++i) {
-      row[16 + nq + i] = f[at.v + i];
-      row[16 + nq + nv + i] = f[at.tau + i];
+      row[v + i] = f[at.v + i];
+      row[tau + i] = f[at.tau + i];
     }
   }
 
-  /// The recorded rows, oldest first.
+  /// The recorded rows, oldest first (views into the ring).
   rows() {
     const out = [];
-    for (let i = 0; i < this.count; ++i) out.push(this.ring[(this.head + i) % this.capacity]);
+    for (let i = 0; i < this.count; ++i) {
+      const r = ((this.head + i) % this.capacity) * this.rowLength;
+      out.push(this.data.subarray(r, r + this.rowLength));
+    }
     return out;
   }
 

@@ -123,13 +123,13 @@ export class JointPanel {
   /// Refresh the displayed values from a frame (a Frame of bridge.js; a few times per second).
   update(frame) {
     if (this.body >= 0) {
-      const b = this.body, jf = (k) => frame.jointForce(b, k);
-      const n = Math.hypot(jf(0), jf(1), jf(2)), f = Math.hypot(jf(3), jf(4), jf(5));
+      const v = frame.view, o = frame.at.jointForces + 6 * this.body; // (n, f) of the body's joint
+      const n = Math.hypot(v[o], v[o + 1], v[o + 2]), f = Math.hypot(v[o + 3], v[o + 4], v[o + 5]);
       this.force.textContent = `joint load: |f| = ${f.toFixed(1)} N, |n| = ${n.toFixed(2)} N m`;
     }
     const qIndex = this.app.bridge.model.dofQIndex;
-    for (const { d, value } of this.rowEls) {
-      const qi = qIndex[d];
+    for (let i = 0; i < this.rowEls.length; ++i) {
+      const { d, value } = this.rowEls[i], qi = qIndex[d];
       value.textContent = qi >= 0 ? `q = ${frame.q(qi).toFixed(3)}` : `v = ${frame.v(d).toFixed(3)}`;
     }
   }

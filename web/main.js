@@ -11,7 +11,7 @@ import { Frame, startPhysics } from './bridge.js';
 import { Viewer } from './viewer.js';
 import { buildControls } from './controls.js';
 import { JointPanel } from './jointpanel.js';
-import { Plots } from './plots.js';
+import { Plots, SAMPLE } from './plots.js';
 import { Recorder } from './csv.js';
 import { MocapMode } from './mocap.js';
 import { ContactView, M_PER_BODY_WEIGHT } from './contact.js';
@@ -29,11 +29,19 @@ const SETTERS = {
   solver: 'setAccelerationSolver',
 };
 
-// scratch (core coordinates): nothing is allocated per frame
+/// The HUD's text is made again at most this often [ms] (as the charts' redraw, plots.js).
+const HUD_MS = 150;
+
+// scratch (core coordinates): nothing is allocated per frame. The frame path (tick, show and
+// what they call) allocates nothing once V8 has optimised it: numbers go from the frame buffer
+// into typed arrays (never as double arguments or return values of calls, which V8 boxes when it
+// does not inline the call), no closures or temporaries per frame. Only the HUD (at most every
+// HUD_MS) and the charts' redraw (plots.js, as often) make strings and arrays.
 const bodyPosition = new THREE.Vector3();
 const bodyRotation = new THREE.Quaternion();
 const dragShown = { point: [0, 0, 0], force: [0, 0, 0], stretch: 0 };
-const groundFeet = new Float64Array(2); // the selected human's feet: vertical ground force [N]
+const ground = new Float64Array(3); // the selected human's vertical ground force [N]: feet 1, 2, all
+const plotSample = new Float64Array(SAMPLE.length);
 
 class App {
   constructor(bridge, dom) {
@@ -47,6 +55,9 @@ class App {
     this.drawn = 0; // ... of which drew (the viewer draws only what changed)
     this.frame = new Frame(); // the frame on screen
     this.hasFrame = false;
+    this.tickFn = (now) => this.tick(now); // the animation-frame callback (one closure, made once)
+    this.hudAt = -Infinity; // when the HUD was made last (the animation frame's time) [ms]
+    this.hudText = '';
     this.reframe = true;
     this.drag = null;
     this.selectedBody = 0;
@@ -377,22 +388,26 @@ class App {
   }
 
   // ---- the loop ---------------------------------------------------------------------------
-  tick() {
+  /// The animation-frame callback; now: the frame's time (requestAnimationFrame's argument) [ms].
+  tick(now) {
     this.contact.setVisible(!this.mocap.active);
     if (this.mocap.active) {
-      this.tickMocap(performance.now());
+      this.tickMocap(now);
     } else {
       const f = this.bridge.takeFrame(this.frame); // (the bridge drops frames of older models)
-      if (f) this.show(f);
-      if (this.hasFrame && this.frames % 10 === 0) this.hud(this.frame);
+      if (f) this.show(f, now);
+      if (this.hasFrame && !(now - this.hudAt < HUD_MS)) {
+        this.hudAt = now;
+        this.hud(this.frame);
+      }
     }
-    if (this.viewer.render()) ++this.drawn;
+    if (this.viewer.render(now)) ++this.drawn;
     this.frames++;
-    requestAnimationFrame(() => this.tick());
+    requestAnimationFrame(this.tickFn);
   }
 
   /// Draw a new frame: instances, camera follow, the drag arrow, plots and the recording.
-  show(f) {
+  show(f, now) {
     if (!f.finite()) {
       if (!this.error) this.fail(new Error(`non-finite state at t = ${f.time.toFixed(4)} s; paused (reset to continue)`));
       return;
@@ -404,10 +419,7 @@ class App {
       this.viewer.frameAll(f.view, P, this.bridge.model.nbodies);
       this.reframe = false;
     }
-    if (this.settings.follow) {
-      poseAt(f.view, P, this.followBody, bodyPosition, null);
-      this.viewer.follow(bodyPosition);
-    }
+    if (this.settings.follow) this.viewer.follow(f.view, P, this.followBody);
     this.contact.update(f.view, f.at);
     const dr = this.drag && f.drag(dragShown);
     if (dr) this.viewer.showArrow(dr.point, dr.force, dr.stretch);
@@ -417,12 +429,22 @@ class App {
       const d = this.selectedDof;
       const m = this.bridge.model;
       const qi = d !== undefined ? m.dofQIndex[d] : -1;
-      const h = this.settings.selectedHuman, W = this.contact.humanWeight[h];
-      const all = this.contact.groundReaction(f.view, f.at, m.bodyHuman, h, groundFeet);
-      this.plots.push(f.time, f.energy, f.kinetic, f.potential,
-        f.angularMomentumCom(0), f.angularMomentumCom(1), f.angularMomentumCom(2),
-        qi >= 0 ? f.q(qi) : NaN, d !== undefined ? f.tau(d) : NaN,
-        groundFeet[0] / W, groundFeet[1] / W, all / W);
+      const h = this.settings.selectedHuman, v = f.view, at = f.at, s = plotSample;
+      this.contact.groundReaction(v, at, m.bodyHuman, h, ground);
+      const W = this.contact.humanWeight[h];
+      s[SAMPLE.t] = v[at.time];
+      s[SAMPLE.energy] = v[at.energy];
+      s[SAMPLE.kinetic] = v[at.kinetic];
+      s[SAMPLE.potential] = v[at.potential];
+      s[SAMPLE.Lx] = v[at.angularMomentumCom];
+      s[SAMPLE.Ly] = v[at.angularMomentumCom + 1];
+      s[SAMPLE.Lz] = v[at.angularMomentumCom + 2];
+      s[SAMPLE.angle] = qi >= 0 ? v[at.q + qi] : NaN;
+      s[SAMPLE.torque] = d !== undefined ? v[at.tau + d] : NaN;
+      s[SAMPLE.foot1] = ground[0] / W;
+      s[SAMPLE.foot2] = ground[1] / W;
+      s[SAMPLE.ground] = ground[2] / W;
+      this.plots.push(s, now);
     }
   }
 
@@ -440,7 +462,10 @@ class App {
     }
     const sc = this.state.scenario;
     if (sc !== 'custom') text += `\n${sc}: ${this.state.descriptions[sc] ?? ''}`;
-    this.dom.hud.textContent = text;
+    if (text !== this.hudText) {
+      this.hudText = text;
+      this.dom.hud.textContent = text;
+    }
     this.joints.update(f);
   }
 
@@ -451,16 +476,16 @@ class App {
     const offset = this.mocap.advance(wall);
     const data = this.mocap.clip.data;
     this.viewer.update(data, offset);
-    if (this.settings.follow) {
-      poseAt(data, offset, 0, bodyPosition, null); // the clip's one human: its pelvis
-      this.viewer.follow(bodyPosition);
-    }
+    if (this.settings.follow) this.viewer.follow(data, offset, 0); // the clip's one human: its pelvis
     this.viewer.showArrow(null);
-    if (this.frames % 10 === 0) this.dom.hud.textContent = this.mocap.hud();
+    if (!(now - this.hudAt < HUD_MS)) {
+      this.hudAt = now;
+      this.dom.hud.textContent = this.mocap.hud();
+    }
   }
 
   start() {
-    requestAnimationFrame(() => this.tick());
+    requestAnimationFrame(this.tickFn);
   }
 }
 

@@ -2,11 +2,27 @@
 // selected DOF's angle and torque, and the selected human's vertical ground reaction per
 // foot and in all (divided by body weight). Samples go into fixed-size rolling arrays; the charts
 // redraw at a few Hz, not every frame.
+//
+// Per frame (push) nothing is allocated: every series is a preallocated Float64Array window that
+// shifts in place (copyWithin) and the sample comes in as a Float64Array. uPlot takes typed
+// arrays; a non-finite value is a gap, which uPlot only knows as null in a plain array, so a
+// series with one in its window is handed over as a plain array with nulls, made at the redraw.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
 const WINDOW = 600; // samples kept per chart
 const REDRAW_MS = 150;
+
+/// The entries of a sample (Plots.push): time, energies, angular momentum about the CoM, the
+/// selected DOF's angle and torque, the ground reaction per foot and in all / body weight.
+export const SAMPLE = Object.freeze({
+  t: 0, energy: 1, kinetic: 2, potential: 3, Lx: 4, Ly: 5, Lz: 6, angle: 7, torque: 8, foot1: 9, foot2: 10, ground: 11, length: 12,
+});
+// the sample entries of each chart's series (x first)
+const ENERGY = Int32Array.of(SAMPLE.t, SAMPLE.energy, SAMPLE.kinetic, SAMPLE.potential);
+const MOMENTUM = Int32Array.of(SAMPLE.t, SAMPLE.Lx, SAMPLE.Ly, SAMPLE.Lz);
+const DOF = Int32Array.of(SAMPLE.t, SAMPLE.angle, SAMPLE.torque);
+const GROUND = Int32Array.of(SAMPLE.t, SAMPLE.foot1, SAMPLE.foot2, SAMPLE.ground);
 
 function padRange(lo, hi) {
   if (lo === null || hi === null || !Number.isFinite(lo) || !Number.isFinite(hi)) return [-1, 1];
@@ -14,7 +30,8 @@ function padRange(lo, hi) {
   return [mid - half, mid + half];
 }
 
-function makeChart(el, title, series, scales) {
+/// A chart; idx: the sample entries of its series (x first).
+function makeChart(el, title, idx, series, scales) {
   const width = el.clientWidth || 320;
   const opts = {
     title,
@@ -31,8 +48,13 @@ function makeChart(el, title, series, scales) {
     ],
     series: [{ label: 't [s]' }, ...series.map((x) => ({ points: { show: false }, ...x }))],
   };
-  const data = [[], ...series.map(() => [])];
-  return { plot: new uPlot(opts, data, el), data };
+  // per series (x first) its window [0, count) and the sample count when it last held a gap
+  const n = series.length + 1;
+  const rows = Array.from({ length: n }, () => new Float64Array(WINDOW));
+  const c = { idx, rows, gapAt: new Float64Array(n).fill(-Infinity), finiteAt: new Float64Array(n).fill(-Infinity), count: 0, pushed: 0, dirty: false, data: [], views: [], nulls: [] };
+  c.plot = new uPlot(opts, chartData(c), el);
+  c.commit = () => c.plot.setData(chartData(c)); // (made once: a redraw needs no closure)
+  return c;
 }
 
 export class Plots {
@@ -45,12 +67,12 @@ export class Plots {
       (this.divs ||= []).push(d);
       return d;
     };
-    this.energy = makeChart(mk('plot'), 'energy [J]', [
+    this.energy = makeChart(mk('plot'), 'energy [J]', ENERGY, [
       { label: 'total', stroke: '#ffd43b', width: 1.5 },
       { label: 'kinetic', stroke: '#74c0fc' },
       { label: 'potential', stroke: '#8ce99a' },
     ]);
-    this.momentum = makeChart(mk('plot'), 'angular momentum about CoM [N m s]', [
+    this.momentum = makeChart(mk('plot'), 'angular momentum about CoM [N m s]', MOMENTUM, [
       { label: 'Lx', stroke: '#ff6b6b' },
       { label: 'Ly', stroke: '#69db7c' },
       { label: 'Lz', stroke: '#4dabf7' },
@@ -58,13 +80,14 @@ export class Plots {
     this.dof = makeChart(
       mk('plot'),
       'selected DOF',
+      DOF,
       [
         { label: 'angle [rad]', stroke: '#ffa94d' },
         { label: 'torque [N m]', stroke: '#e599f7', scale: 'tau' },
       ],
       { tau: { range: (u, lo, hi) => padRange(lo, hi) } },
     );
-    this.ground = makeChart(mk('plot'), 'vertical ground reaction / body weight', [
+    this.ground = makeChart(mk('plot'), 'vertical ground reaction / body weight', GROUND, [
       { label: 'foot 1', stroke: '#ffa94d' },
       { label: 'foot 2', stroke: '#63e6be' },
       { label: 'all ground contacts', stroke: '#ffd43b', width: 1.5 },
@@ -95,37 +118,70 @@ export class Plots {
 
   /// The last ground-reaction sample (for the test hook): [foot 1, foot 2, all] / body weight.
   lastGround() {
-    const d = this.ground.data, n = d[0].length;
-    return n ? [d[1][n - 1], d[2][n - 1], d[3][n - 1]] : [NaN, NaN, NaN];
+    const c = this.ground, n = c.count;
+    return n ? [c.rows[1][n - 1], c.rows[2][n - 1], c.rows[3][n - 1]] : [NaN, NaN, NaN];
   }
 
   clear() {
     for (const c of this.charts) {
-      c.data.forEach((a) => (a.length = 0));
-      c.plot.setData(c.data);
+      c.count = 0;
+      c.plot.setData(chartData(c));
     }
   }
 
-  /// One sample per chart series (scalars: no object per sample). Non-finite values are gaps.
-  push(t, energy, kinetic, potential, Lx, Ly, Lz, angle, torque, foot1, foot2, ground) {
-    add(this.energy, t, energy, kinetic, potential);
-    add(this.ground, t, foot1, foot2, ground);
-    add(this.momentum, t, Lx, Ly, Lz);
-    add(this.dof, t, angle, torque);
-    const now = performance.now();
+  /// One sample per chart series, from `sample` (a Float64Array laid out as SAMPLE; non-finite
+  /// values are gaps); the charts redraw when `now` (ms, e.g. the animation frame's time) is
+  /// more than REDRAW_MS after the last redraw.
+  push(sample, now) {
+    // (one function with its loops, no helper per chart: V8 optimises it as a whole)
+    const charts = this.charts;
+    for (let ci = 0; ci < charts.length; ++ci) {
+      const c = charts[ci], rows = c.rows, idx = c.idx, n = rows.length;
+      let i = c.count;
+      if (i === WINDOW) {
+        for (let k = 0; k < n; ++k) rows[k].copyWithin(0, 1); // the oldest sample out
+        i = WINDOW - 1;
+      } else {
+        c.count = i + 1;
+      }
+      const pushed = ++c.pushed;
+      for (let k = 0; k < n; ++k) {
+        const v = sample[idx[k]];
+        rows[k][i] = v;
+        if (v - v === 0) c.finiteAt[k] = pushed; // (finite; Number.isFinite boxes v in V8's Maglev tier)
+        else c.gapAt[k] = pushed;
+      }
+      c.dirty = true;
+    }
     if (now - this.lastDraw > REDRAW_MS) {
       this.lastDraw = now;
-      for (const c of this.charts) c.plot.setData(c.data);
+      this.redraw();
+    }
+  }
+
+  /// Redraw the charts with new samples, at once (uPlot's batch: its drawing runs here, inside
+  /// the frame callback, not in a microtask after it; tests/web/perf.mjs counts it as the charts').
+  redraw() {
+    for (let i = 0; i < this.charts.length; ++i) {
+      const c = this.charts[i];
+      if (c.dirty) c.plot.batch(c.commit);
     }
   }
 }
 
-/// Append a sample to a chart's rolling window (shift keeps WINDOW samples).
-function add(c, t, a, b, d) {
-  const data = c.data;
-  data[0].push(t);
-  data[1].push(Number.isFinite(a) ? a : null);
-  data[2].push(Number.isFinite(b) ? b : null);
-  if (data.length > 3) data[3].push(Number.isFinite(d) ? d : null);
-  if (data[0].length > WINDOW) for (let i = 0; i < data.length; ++i) data[i].shift();
+/// The chart's data for uPlot (at a redraw): each series' window, a view of its Float64Array
+/// (made again only when the count changed: once the window is full, never); while its window
+/// holds a gap a plain array with null for the gaps, made at this redraw (a window of gaps only,
+/// e.g. the angle of a DOF without a coordinate: one array of nulls, kept).
+function chartData(c) {
+  const n = c.rows.length, count = c.count, data = c.data, views = c.views, first = c.pushed - count;
+  if (c.nulls.length !== count) c.nulls = new Array(count).fill(null);
+  for (let k = 0; k < n; ++k) {
+    if (!views[k] || views[k].length !== count) views[k] = c.rows[k].subarray(0, count);
+    if (!(c.gapAt[k] > first)) data[k] = views[k];
+    else if (!(c.finiteAt[k] > first)) data[k] = c.nulls;
+    else data[k] = Array.from(views[k], (v) => (Number.isFinite(v) ? v : null));
+  }
+  c.dirty = false;
+  return data;
 }

@@ -13,16 +13,15 @@
 // it unchanged; picking converts hit points back with core.worldToLocal.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { poseAt } from './pose.js';
+import { POSE_STRIDE, poseAt } from './pose.js';
 
 const BASE_COLOR = new THREE.Color();
 const SELECTED = new THREE.Color(0xffd43b);
 const LOCKED = new THREE.Color(0xe8590c);
 const MARKER = new THREE.Color(0x868e96);
 
-// scratch of update(), follow() and showArrow(): nothing is allocated per frame
-const _p = new THREE.Vector3(), _q = new THREE.Quaternion();
-const _w = new THREE.Vector3(), _dir = new THREE.Vector3();
+// scratch of showArrow(): nothing is allocated per frame
+const _dir = new THREE.Vector3();
 const DAMPING_SETTLE_MS = 3000; // the orbit controls' damping (factor 0.05 per frame) is done by then
 
 /// The WebGL renderer's name, and whether it is a software rasteriser.
@@ -175,14 +174,16 @@ export class Viewer {
   /// `offset` in `view`. Writes the instance matrices directly: per ellipsoid
   /// M = [R S | p + R c] with R the body rotation, S = diag(semi-axes), c the centre.
   update(view, offset) {
+    // Reads the poses straight from the buffer (no Vector3/Quaternion in the loop, no call
+    // with double arguments): the loop allocates nothing at any V8 tier that unboxes doubles.
     const out = this.bodies.instanceMatrix.array, shape = this.visualShape, vb = this.visualBodies;
-    const p = _p, q = _q;
     for (let i = 0; i < vb.length; ++i) {
-      poseAt(view, offset, vb[i], p, q);
+      const o = offset + POSE_STRIDE * vb[i]; // pose.js: [px, py, pz, qx, qy, qz, qw]
+      const qx = view[o + 3], qy = view[o + 4], qz = view[o + 5], qw = view[o + 6];
       // rotation matrix of the unit quaternion (as THREE.Matrix4.compose)
-      const x2 = q.x + q.x, y2 = q.y + q.y, z2 = q.z + q.z;
-      const xx = q.x * x2, xy = q.x * y2, xz = q.x * z2, yy = q.y * y2, yz = q.y * z2, zz = q.z * z2;
-      const wx = q.w * x2, wy = q.w * y2, wz = q.w * z2;
+      const x2 = qx + qx, y2 = qy + qy, z2 = qz + qz;
+      const xx = qx * x2, xy = qx * y2, xz = qx * z2, yy = qy * y2, yz = qy * z2, zz = qz * z2;
+      const wx = qw * x2, wy = qw * y2, wz = qw * z2;
       const r00 = 1 - (yy + zz), r01 = xy - wz, r02 = xz + wy;
       const r10 = xy + wz, r11 = 1 - (xx + zz), r12 = yz - wx;
       const r20 = xz - wy, r21 = yz + wx, r22 = 1 - (xx + yy);
@@ -191,21 +192,20 @@ export class Viewer {
       out[m] = r00 * sx; out[m + 1] = r10 * sx; out[m + 2] = r20 * sx; out[m + 3] = 0;
       out[m + 4] = r01 * sy; out[m + 5] = r11 * sy; out[m + 6] = r21 * sy; out[m + 7] = 0;
       out[m + 8] = r02 * sz; out[m + 9] = r12 * sz; out[m + 10] = r22 * sz; out[m + 11] = 0;
-      out[m + 12] = p.x + r00 * cx + r01 * cy + r02 * cz;
-      out[m + 13] = p.y + r10 * cx + r11 * cy + r12 * cz;
-      out[m + 14] = p.z + r20 * cx + r21 * cy + r22 * cz;
+      out[m + 12] = view[o] + r00 * cx + r01 * cy + r02 * cz;
+      out[m + 13] = view[o + 1] + r10 * cx + r11 * cy + r12 * cz;
+      out[m + 14] = view[o + 2] + r20 * cx + r21 * cy + r22 * cz;
       out[m + 15] = 1;
     }
     this.bodies.instanceMatrix.needsUpdate = true;
     this.dirty = true;
     if (this.markers.visible) {
-      const mk = this.markers.instanceMatrix.array;
-      for (let b = 0; b < this.model.nbodies; ++b) {
-        poseAt(view, offset, b, p, null);
-        const m = 16 * b; // identity rotation, set once in setModel
-        mk[m + 12] = p.x;
-        mk[m + 13] = p.y;
-        mk[m + 14] = p.z;
+      const mk = this.markers.instanceMatrix.array, nb = this.model.nbodies;
+      for (let b = 0; b < nb; ++b) {
+        const o = offset + POSE_STRIDE * b, m = 16 * b; // identity rotation, set once in setModel
+        mk[m + 12] = view[o];
+        mk[m + 13] = view[o + 1];
+        mk[m + 14] = view[o + 2];
       }
       this.markers.instanceMatrix.needsUpdate = true;
     }
@@ -232,18 +232,24 @@ export class Viewer {
     this.dirty = true;
   }
 
-  /// Keep the camera's offset to a moving point (a THREE.Vector3 in core coordinates): the
-  /// orbit target follows it, so falling or drifting humans stay in view.
-  follow(pCore) {
-    const w = this.coreToWorld(pCore, _w);
-    const delta = w.sub(this.controls.target);
+  /// Keep the camera's offset to the origin of `body` (its pose at `offset` in `view`, core
+  /// coordinates, pose.js): the orbit target follows it, so falling or drifting humans stay in
+  /// view. Reads the buffer and writes the vectors' fields itself: allocates nothing.
+  follow(view, offset, body) {
+    const o = offset + POSE_STRIDE * body, x = view[o], y = view[o + 1], z = view[o + 2];
+    const e = this.core.matrixWorld.elements; // core -> world (affine), as Vector3.applyMatrix4
+    const t = this.controls.target;
+    const dx = e[0] * x + e[4] * y + e[8] * z + e[12] - t.x;
+    const dy = e[1] * x + e[5] * y + e[9] * z + e[13] - t.y;
+    const dz = e[2] * x + e[6] * y + e[10] * z + e[14] - t.z;
     if (!this.followInit) {
       this.followInit = true;
       return;
     }
-    if (delta.x === 0 && delta.y === 0 && delta.z === 0) return;
-    this.controls.target.add(delta);
-    this.camera.position.add(delta);
+    if (dx === 0 && dy === 0 && dz === 0) return;
+    const c = this.camera.position;
+    t.x += dx; t.y += dy; t.z += dz;
+    c.x += dx; c.y += dy; c.z += dz;
     this.dirty = true;
   }
 
@@ -299,9 +305,9 @@ export class Viewer {
   }
 
   /// Draw, if anything changed since the last draw (the orbit controls' damping counts).
-  /// Returns whether it drew.
-  render() {
-    if (performance.now() < this.controlsUntil) this.controls.update(); // (fires 'change' while the camera moves)
+  /// Returns whether it drew. now: the animation frame's time [ms].
+  render(now = performance.now()) {
+    if (now < this.controlsUntil) this.controls.update(); // (fires 'change' while the camera moves)
     if (!this.dirty) return false;
     this.dirty = false;
     this.renderer.render(this.scene, this.camera);
