@@ -5,6 +5,12 @@
 //
 //   node tests/web/perf.mjs [--before DIR] [--high] [--humans 1,10,100] [--quick] [--json FILE]
 //                           [--only physics,app,frame,latency] [--scenario NAME]
+//                           [--settle S] [--sampling BYTES]
+//
+// --settle S: for the per-frame measurement, play S seconds before measuring (default 1): V8
+// optimises the frame code after some hundreds of frames (Sparkplug, then Maglev, TurboFan),
+// and what allocates depends on the tier; --settle 25 measures the steady state.
+// --sampling BYTES: the heap profiler's mean sampling interval (default 64).
 //
 // --scenario NAME: the worker runs that preset (e.g. stand: joints held by angle control on the
 // ground) for the n humans before the settings below (worker builds only).
@@ -23,18 +29,33 @@
 //  * the page's own per-frame work: the time of each animation-frame callback minus the
 //    WebGL submission (viewer.render) minus the physics it ran (before: sim.step);
 //    median / 95th percentile / max, and the submission time itself (GPU time is not seen);
-//  * JavaScript allocation on the page: the V8 sampling heap profiler (CDP), bytes per
-//    frame under the frame callback, and the page's whole allocation rate;
+//  * JavaScript allocation on the page: the V8 sampling heap profiler (CDP; young and old
+//    garbage included), bytes per animation frame, split by where the sample was taken:
+//      frame path   under the frame callback (App.tick), except the three below: reading the
+//                   frame, instances, contacts, plot samples, recording (target: 0 B)
+//      HUD          App.hud, the HUD's text (at most every 150 ms)
+//      charts       Plots.redraw, uPlot's redraw (every 150 ms; before: the part of it in setData)
+//      draw         Viewer.render: three.js's WebGL submission
+//      messages     PhysicsClient.receive and the worker port's onmessage: the frames (the
+//                   browser's event and ArrayBuffer, the page's Float64Array view) and statuses
+//    and, for the frame path, the functions that allocated (bytes per frame, the function the
+//    sample was taken in: V8 attributes a function inlined by an optimising tier to its
+//    caller); also the page's whole allocation rate (everything, e.g. uPlot's own microtasks
+//    before its drawing moved into Plots.redraw). The measurement's wrappers (perf*) are left out.
+//    A function an optimising tier inlines is attributed to its caller: once V8 inlines
+//    App.hud or Plots.redraw into the frame callback their bytes count as the frame path's, so
+//    a second profile of as many frames follows with the HUD and the redraw held off (the
+//    frame path alone; tests/web/browser/alloc.test.mjs asserts 0 for it at 10 humans);
 //  * input to visible response: real mouse clicks on a joint slider (CDP input events);
 //    from the pointerdown's timestamp to the end of the first frame callback that drew a
 //    state including the change (after: a frame whose header names the command; before:
 //    the next frame, which stepped with it); again with the WebGL draw stubbed out.
 import fs from 'node:fs';
 import { parseArgs } from 'node:util';
-import { start } from './browser/helpers.mjs';
+import { heapSplit, start } from './browser/helpers.mjs';
 import { serve } from './static-server.mjs';
 
-const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' }, scenario: { type: 'string' } } });
+const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' }, scenario: { type: 'string' }, settle: { type: 'string' }, sampling: { type: 'string' } } });
 const SCENARIO = opts.scenario ?? null;
 const ONLY = new Set((opts.only ?? 'physics,app,frame,latency').split(','));
 const QUICK = !!opts.quick;
@@ -46,6 +67,8 @@ const PHYS_S = QUICK ? 0.5 : 1.5;
 // machine that can take seconds, so the warm-up is long.
 const WARMUP_S = QUICK ? 0.3 : 1.5;
 const APP_SETTLE_MS = 1000, APP_MS = QUICK ? 2000 : 4000;
+const FRAME_SETTLE_MS = 1000 * Number(opts.settle ?? 1);
+const SAMPLING = Number(opts.sampling ?? 64);
 const CLICKS = QUICK ? 4 : 10;
 const LOAD = () => fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ');
 
@@ -117,54 +140,60 @@ async function physicsOnly(p, n, integrator) {
 /// samples; draw: false stubs out three.js's WebGLRenderer.render (everything else runs), so
 /// that the page's own work is seen at the display rate (with a software renderer at a few
 /// frames per second V8 never optimises the frame code, and its double arithmetic allocates).
-async function appRun(p, n, integrator, speed, { timings = false, heap = false, draw = true } = {}) {
+async function appRun(p, n, integrator, speed, { timings = false, heap = false, draw = true, settleMs = APP_SETTLE_MS } = {}) {
   await scene(p, n, integrator);
-  await p.page.evaluate(({ speed, kind, draw }) => {
+  await p.page.evaluate(({ speed, kind, draw, timings }) => {
     const a = window.anthrodyn, app = a.app;
     const r = app.viewer.renderer;
     if (!r.__render) r.__render = r.render;
     r.render = draw ? r.__render : () => {};
+    // The timing wrappers go in before the settling time, recording only once armed: put in
+    // later, they would change the objects' shapes under V8's optimised frame code, which
+    // would then run deoptimised (and allocate) during the measurement.
+    // (named perf*: the heap attribution leaves the wrappers' own allocations out)
+    const P = (window.__perf = { on: false, rec: { work: [], render: [], interval: [] }, acc: new Float64Array(2), last: 0, restore: null });
+    if (timings && !app.__perfWrapped) {
+      app.__perfWrapped = true;
+      const acc = P.acc; // render, step [ms] in this frame
+      const v = app.viewer, render = v.render;
+      v.render = function perfRender(now) { const t = performance.now(); const drew = render.call(this, now); acc[0] += performance.now() - t; return drew; };
+      const sim = app.sim, step = sim && sim.step;
+      if (step) sim.step = function perfStep(k) { const t = performance.now(); step.call(this, k); acc[1] += performance.now() - t; };
+      const tick = app.tick;
+      app.tick = function perfTick(...x) {
+        const Q = window.__perf;
+        if (!Q.on) return tick.apply(this, x);
+        acc[0] = acc[1] = 0;
+        const t0 = performance.now();
+        if (Q.last) Q.rec.interval.push(t0 - Q.last);
+        Q.last = t0;
+        tick.apply(this, x);
+        Q.rec.work.push(performance.now() - t0 - acc[0] - acc[1]);
+        Q.rec.render.push(acc[0]);
+      };
+    }
     app.settings.speed = speed;
     if (kind === 'worker') app.setSpeed(speed);
     a.play(true);
-  }, { speed, kind: p.kind, draw });
-  await p.page.waitForTimeout(APP_SETTLE_MS);
+  }, { speed, kind: p.kind, draw, timings });
+  await p.page.waitForTimeout(settleMs);
   let cdp = null;
   if (heap) {
     cdp = await p.page.context().newCDPSession(p.page);
     await cdp.send('HeapProfiler.enable');
     await cdp.send('HeapProfiler.startSampling', {
-      samplingInterval: 256, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
+      samplingInterval: SAMPLING, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
     });
   }
   const r = await p.page.evaluate(async ({ ms, timings, kind }) => {
-    const a = window.anthrodyn, app = a.app;
+    const a = window.anthrodyn, P = window.__perf, rec = P.rec;
     const time = () => (kind === 'worker' ? a.time() : a.sim.time());
-    const rec = { work: [], render: [], interval: [] };
-    let restore = null;
-    if (timings) {
-      let renderMs = 0, stepMs = 0, last = 0;
-      const v = app.viewer, render = v.render;
-      v.render = function () { const t = performance.now(); render.call(this); renderMs += performance.now() - t; };
-      const sim = app.sim, step = sim && sim.step;
-      if (step) sim.step = function (k) { const t = performance.now(); step.call(this, k); stepMs += performance.now() - t; };
-      const tick = app.tick;
-      app.tick = function (...x) {
-        renderMs = stepMs = 0;
-        const t0 = performance.now();
-        if (last) rec.interval.push(t0 - last);
-        last = t0;
-        tick.apply(this, x);
-        rec.work.push(performance.now() - t0 - renderMs - stepMs);
-        rec.render.push(renderMs);
-      };
-      restore = () => { app.tick = tick; v.render = render; if (step) delete sim.step; };
-    }
+    P.on = true;
     const s0 = time(), f0 = a.frames(), w0 = performance.now();
     await new Promise((res) => setTimeout(res, ms));
+    P.on = false;
     const wall = (performance.now() - w0) / 1000;
     const out = { simPerWall: (time() - s0) / wall, fps: (a.frames() - f0) / wall, frames: a.frames() - f0 };
-    if (restore) restore();
     if (timings) {
       const stats = (x) => {
         const s = [...x].sort((p, q) => p - q);
@@ -178,25 +207,26 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
   }, { ms: APP_MS, timings, kind: p.kind });
   if (heap) {
     const { profile } = await cdp.send('HeapProfiler.stopSampling');
+    Object.assign(r, heapSplit(profile, Math.max(r.frames, 1)));
+    r.heapBytesPerSecond = r.heapTotal / (APP_MS / 1000);
+    // Again with the HUD and the charts' redraw held off: an optimising tier may inline them
+    // into the frame callback, and then their bytes count as the frame path's above. (This
+    // build's HUD and redraw wait on these two times; an older build's HUD cannot be held off.)
+    const f0 = await p.page.evaluate(() => {
+      const app = window.anthrodyn.app;
+      app.hudAt = Infinity;
+      app.plots.lastDraw = Infinity;
+      return window.anthrodyn.frames();
+    });
+    await cdp.send('HeapProfiler.startSampling', {
+      samplingInterval: SAMPLING, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
+    });
+    await p.page.waitForTimeout(APP_MS);
+    const held = (await cdp.send('HeapProfiler.stopSampling')).profile;
+    const frames = (await p.page.evaluate(() => window.anthrodyn.frames())) - f0;
     await cdp.detach();
-    // bytes sampled under the frame callback (`tick`), split by the nearest of: three.js's
-    // draw (`render`), the charts' redraw (uPlot `setData`, every 150 ms), the rest
-    let total = 0;
-    const part = { tick: 0, render: 0, setData: 0 };
-    const walk = (node, label) => {
-      const f = node.callFrame.functionName;
-      const l = f === 'tick' && !label ? 'tick' : label && (f === 'render' || f === 'setData') ? f : label;
-      total += node.selfSize;
-      if (l) part[l] += node.selfSize;
-      for (const c of node.children) walk(c, l);
-    };
-    walk(profile.head, null);
-    const frames = Math.max(r.frames, 1);
-    r.heapBytesPerFrame = (part.tick + part.render + part.setData) / frames;
-    r.heapBytesPerFrameOwn = part.tick / frames;
-    r.heapBytesPerFrameDraw = part.render / frames;
-    r.heapBytesPerFrameCharts = part.setData / frames;
-    r.heapBytesPerSecond = total / (APP_MS / 1000);
+    const h = heapSplit(held, Math.max(frames, 1));
+    r.heapHeldOff = { frames, framePath: h.heapFramePath, hud: h.heapHud, charts: h.heapCharts, functions: h.heapFramePathFunctions };
   }
   await p.page.evaluate(() => window.anthrodyn.play(false));
   return r;
@@ -308,7 +338,7 @@ if (ONLY.has('app')) for (const n of HUMANS)
     });
 const big = HUMANS[HUMANS.length - 1];
 if (ONLY.has('frame')) for (const draw of [true, false])
-  await each(async (b, p) => put('frame', b.name, big, { integrator: 'rk4', speed: 1, draw }, await appRun(p, big, 'rk4', 1, { timings: true, heap: true, draw })));
+  await each(async (b, p) => put('frame', b.name, big, { integrator: 'rk4', speed: 1, draw }, await appRun(p, big, 'rk4', 1, { timings: true, heap: true, draw, settleMs: FRAME_SETTLE_MS })));
 if (ONLY.has('latency')) for (const draw of [true, false]) await each(async (b, p) => put('latency', b.name, big, { draw }, await latency(p, big, { draw })));
 results.load_end = LOAD();
 console.log(`load average at end: ${results.load_end}`);
@@ -337,14 +367,21 @@ if (ONLY.has('app')) {
     }
 }
 if (ONLY.has('frame')) {
-  console.log(`\nper animation frame at ${big} humans, RK4, speed 1: page work [ms] median / p95 / max | WebGL submission (viewer.render) median | frame interval median | ` +
-    'JS allocation per frame: all under the frame callback (own code / three.js draw / chart redraw) | page allocation rate');
+  console.log(`\nper animation frame at ${big} humans, RK4, speed 1, after ${FRAME_SETTLE_MS / 1000} s of play: page work [ms] median / p95 / max (frames) | ` +
+    'WebGL submission (viewer.render) median | frame interval median | JS allocation per frame [B]: frame path | HUD | charts | draw | messages from the worker | page allocation rate');
   for (const draw of [true, false])
     for (const b of builds) {
       const r = get('frame', b.name, (x) => x.draw === draw);
       const f = (x, d = 2) => (x === undefined ? '–' : x.toFixed(d));
-      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
-        `${f(r.heapBytesPerFrame, 0)} B (${f(r.heapBytesPerFrameOwn, 0)} / ${f(r.heapBytesPerFrameDraw, 0)} / ${f(r.heapBytesPerFrameCharts, 0)}) | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} (${r.work.n}) | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
+        `${f(r.heapFramePath, 0)} | ${f(r.heapHud, 0)} | ${f(r.heapCharts, 0)} | ${f(r.heapDraw, 0)} | ${f(r.heapMessages, 0)} | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
+    }
+  console.log('\nframe path: the functions that allocated [B per frame]; then the frame path with the HUD and the chart redraw held off (frames): B per frame, by function');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('frame', b.name, (x) => x.draw === draw), h = r.heapHeldOff;
+      console.log(`${b.name}${draw ? '' : ', drawing off'}: ${JSON.stringify(r.heapFramePathFunctions)}\n  held off (${h.frames}): ` +
+        `${(h.framePath + h.hud + h.charts).toFixed(0)} B ${JSON.stringify(h.functions)}`);
     }
 }
 if (ONLY.has('latency')) {

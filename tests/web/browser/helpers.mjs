@@ -12,8 +12,8 @@ export const ROOT = path.resolve(here, '../../..');
 export const DIST = path.join(ROOT, 'dist');
 export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 
-/// Start the server and the browser; returns {browser, url, close()}.
-export async function start() {
+/// Start the server and the browser; returns {browser, url, close()}. args: more Chromium flags.
+export async function start({ args = [] } = {}) {
   if (!fs.existsSync(path.join(DIST, 'index.html')))
     throw new Error(`no ${DIST}/index.html: run scripts/web.sh build first`);
   const server = await serve(DIST);
@@ -31,6 +31,7 @@ export async function start() {
       '--no-first-run',
       '--use-angle=swiftshader',
       '--enable-unsafe-swiftshader',
+      ...args,
     ],
   });
   return {
@@ -58,4 +59,38 @@ export async function openApp(env, query = '') {
 /// Wait until fn (run in the page) returns true.
 export function until(page, fn, arg, timeout = 30000) {
   return page.waitForFunction(fn, arg, { timeout, polling: 50 });
+}
+
+/// A V8 sampling heap profile (CDP HeapProfiler.stopSampling's `profile`) split into bytes per
+/// animation frame by part of the page (tests/web/perf.mjs's header says which), and the
+/// functions that allocated on the frame path. A sample is attributed to the nearest function
+/// with a script (a builtin or API call counts as its caller's).
+const PARTS = { hud: 'hud', redraw: 'charts', render: 'draw' };
+export function heapSplit(profile, frames) {
+  const bytes = { frame: 0, hud: 0, charts: 0, draw: 0, messages: 0, other: 0, measurement: 0 };
+  const fns = new Map();
+  let total = 0;
+  const walk = (node, part, owner) => {
+    const cf = node.callFrame, f = cf.functionName;
+    if (cf.url) owner = `${f || '(anonymous)'} ${cf.url.split('/').pop()}:${cf.lineNumber + 1}:${cf.columnNumber + 1}`;
+    if (f === 'tick' && part === 'other') part = 'frame';
+    else if (part === 'frame' && PARTS[f]) part = PARTS[f];
+    else if (part === 'other' && (f === 'receive' || f === 'receiveFrame' || /onmessage/.test(f))) part = 'messages';
+    const own = cf.url && f.startsWith('perf') ? 'measurement' : owner && owner.startsWith('perf') ? 'measurement' : part;
+    if (node.selfSize) {
+      total += node.selfSize;
+      bytes[own] += node.selfSize;
+      if (own === 'frame') fns.set(owner, (fns.get(owner) || 0) + node.selfSize);
+    }
+    for (const c of node.children) walk(c, part, owner);
+  };
+  walk(profile.head, 'other', null);
+  const per = (x) => x / frames;
+  return {
+    heapTotal: total,
+    heapBytesPerFrame: per(bytes.frame + bytes.hud + bytes.charts + bytes.draw),
+    heapFramePath: per(bytes.frame), heapHud: per(bytes.hud), heapCharts: per(bytes.charts), heapDraw: per(bytes.draw),
+    heapMessages: per(bytes.messages), heapOther: per(bytes.other), heapMeasurement: per(bytes.measurement),
+    heapFramePathFunctions: Object.fromEntries([...fns].sort((x, y) => y[1] - x[1]).slice(0, 8).map(([k, v]) => [k, +per(v).toFixed(1)])),
+  };
 }

@@ -1,0 +1,79 @@
+// The page's frame path allocates nothing (issue 17: no per-frame allocation by the page's own
+// code). 10 humans standing (the stand preset: contacts, foot arrows, plots, recording all
+// busy), the WebGL draw stubbed out (not the page's code; and at the display rate V8 optimises
+// the frame code sooner). The V8 sampling heap profiler (CDP, a small interval: about every
+// allocation is seen) over a number of animation frames; the bytes under the frame callback must
+// be 0 (tests/web/perf.mjs, "frame path"), with the HUD's text and the charts' redraw (both at
+// most every 150 ms, by design) held off.
+//
+// What JavaScript allocates depends on V8's tier: unoptimised code boxes every double it
+// computes, and the optimising tiers (Maglev, then TurboFan) box the doubles that cross a call
+// they do not inline. So the test measures once the frame code runs in Maglev code and once it
+// runs in TurboFan code, waiting for each state (%GetOptimizationStatus, with V8's tier-up
+// counts lowered so that it comes after hundreds of frames, not thousands), not for a time.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { heapSplit, openApp, start, until } from './helpers.mjs';
+
+const FRAMES = 200; // frames measured per window
+const FLAGS = '--js-flags=--allow-natives-syntax --invocation-count-for-maglev=100 --invocation-count-for-turbofan=300';
+
+/// The tier of each function of the frame path (run in the page): 'I'nterpreted, 'B'aseline
+/// (Sparkplug), 'M'aglev, 'T'urboFan (V8's OptimizationStatus bits, src/runtime/runtime.h).
+const TIERS = `(() => {
+  const a = window.anthrodyn.app, fns = { tick: a.tick, show: a.show, takeFrame: a.bridge.takeFrame, viewerUpdate: a.viewer.update,
+    follow: a.viewer.follow, contactUpdate: a.contact.update, groundReaction: a.contact.groundReaction, record: a.recorder.record, push: a.plots.push };
+  const o = {};
+  for (const k in fns) { const s = %GetOptimizationStatus(fns[k]); o[k] = s & 32 ? 'T' : s & 16 ? 'M' : s & 16384 ? 'B' : 'I'; }
+  return o;
+})()`;
+
+let env;
+test.before(async () => { env = await start({ args: [FLAGS] }); });
+test.after(async () => { await env.close(); });
+
+/// Wait until the app has run `n` animation frames since the page loaded.
+const untilFrames = (page, n) => until(page, (k) => window.anthrodyn.frames() >= k, n, 120000);
+
+test('the frame path allocates nothing, after the Maglev and after the TurboFan tier-up (10 standing humans)', async () => {
+  const { page, errors } = await openApp(env);
+  await page.evaluate(async () => {
+    const a = window.anthrodyn, b = a.bridge;
+    a.play(false);
+    await b.callWith({ reframe: true }, 'setHumans', Array.from({ length: 10 }, () => ({})));
+    await b.callWith({ reframe: true }, 'runScenario', 'stand');
+    await a.settled();
+    a.app.viewer.renderer.render = () => {}; // no WebGL draw (three.js's, not the page's)
+    // The HUD's text and the charts' redraw (at most every 150 ms, by design; they make strings
+    // and uPlot's arrays) are held off, so that every measured frame is the frame path alone:
+    // an optimising tier may inline them into it, and then the profile cannot tell them apart.
+    a.app.hudAt = Infinity;
+    a.app.plots.lastDraw = Infinity;
+    a.play(true);
+  });
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('HeapProfiler.enable');
+  const measure = async (label) => {
+    const before = await page.evaluate(() => ({ frames: window.anthrodyn.frames(), received: window.anthrodyn.bridge.received, t: window.anthrodyn.time() }));
+    await cdp.send('HeapProfiler.startSampling', { samplingInterval: 16, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true });
+    await untilFrames(page, before.frames + FRAMES);
+    const { profile } = await cdp.send('HeapProfiler.stopSampling');
+    const after = await page.evaluate(() => ({ frames: window.anthrodyn.frames(), received: window.anthrodyn.bridge.received, t: window.anthrodyn.time() }));
+    const frames = after.frames - before.frames, h = heapSplit(profile, frames);
+    // the measured frames drew new physics frames (the frame path ran: not a paused app)
+    assert.ok(after.received - before.received > frames / 4 && after.t > before.t, `${label}: ${JSON.stringify({ before, after })}`);
+    assert.equal(await page.evaluate(() => window.anthrodyn.error()), null);
+    assert.equal(h.heapFramePath, 0,
+      `${label}: ${h.heapFramePath.toFixed(1)} B per frame on the frame path, by function: ${JSON.stringify(h.heapFramePathFunctions)}`);
+  };
+  const untilTiers = (ok) => until(page, `(${ok.toString()})(${TIERS})`, undefined, 180000);
+  // the charts' windows full (600 samples, one per frame recorded: their first shift is new code,
+  // one deoptimisation, once), then all optimised
+  await until(page, () => window.anthrodyn.app.recorder.count > 650, undefined, 180000);
+  await untilTiers((t) => Object.values(t).every((x) => x === 'M' || x === 'T'));
+  await measure(`in optimised code (${JSON.stringify(await page.evaluate(TIERS))})`);
+  await untilTiers((t) => t.tick === 'T' && t.show === 'T');
+  await measure(`in TurboFan code (${JSON.stringify(await page.evaluate(TIERS))})`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
