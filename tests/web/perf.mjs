@@ -151,7 +151,7 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
     // later, they would change the objects' shapes under V8's optimised frame code, which
     // would then run deoptimised (and allocate) during the measurement.
     // (named perf*: the heap attribution leaves the wrappers' own allocations out)
-    const P = (window.__perf = { on: false, rec: { work: [], render: [], interval: [] }, acc: new Float64Array(2), last: 0, restore: null });
+    const P = (window.__perf = { on: false, rec: { work: [], render: [], interval: [], plain: [], periodic: [] }, acc: new Float64Array(2), last: 0, restore: null });
     if (timings && !app.__perfWrapped) {
       app.__perfWrapped = true;
       const acc = P.acc; // render, step [ms] in this frame
@@ -167,9 +167,13 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
         const t0 = performance.now();
         if (Q.last) Q.rec.interval.push(t0 - Q.last);
         Q.last = t0;
+        // a frame that made the HUD or redrew the charts (an older build: HUD every 10th frame)
+        const hud0 = this.hudAt, draw0 = this.plots.lastDraw, oldHud = this.hudAt === undefined && this.frames % 10 === 0;
         tick.apply(this, x);
-        Q.rec.work.push(performance.now() - t0 - acc[0] - acc[1]);
+        const work = performance.now() - t0 - acc[0] - acc[1];
+        Q.rec.work.push(work);
         Q.rec.render.push(acc[0]);
+        (oldHud || this.hudAt !== hud0 || this.plots.lastDraw !== draw0 ? Q.rec.periodic : Q.rec.plain).push(work);
       };
     }
     app.settings.speed = speed;
@@ -200,6 +204,8 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
         return { median: s[s.length >> 1], p95: s[Math.floor(0.95 * (s.length - 1))], max: s[s.length - 1], n: s.length };
       };
       out.work = stats(rec.work);
+      out.workPlain = stats(rec.plain); // frames without the HUD or the chart redraw
+      out.workPeriodic = stats(rec.periodic); // ... with either
       out.render = stats(rec.render);
       out.interval = stats(rec.interval);
     }
@@ -375,6 +381,13 @@ if (ONLY.has('frame')) {
       const f = (x, d = 2) => (x === undefined ? '–' : x.toFixed(d));
       console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} (${r.work.n}) | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
         `${f(r.heapFramePath, 0)} | ${f(r.heapHud, 0)} | ${f(r.heapCharts, 0)} | ${f(r.heapDraw, 0)} | ${f(r.heapMessages, 0)} | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
+    }
+  console.log('\npage work [ms] median / p95 / max (frames): frames without the HUD or the chart redraw | frames with either');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('frame', b.name, (x) => x.draw === draw);
+      const w = (x) => (x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(r.workPlain)} | ${w(r.workPeriodic)} |`);
     }
   console.log('\nframe path: the functions that allocated [B per frame]; then the frame path with the HUD and the chart redraw held off (frames): B per frame, by function');
   for (const draw of [true, false])
