@@ -14,7 +14,7 @@
 // gravity (0, 0, -9.81); dt = 1 ms, semi-implicit Euler in both (and RK4, for information).
 // Ours: Simulation with joint limits off, ABA, the joint torques as torque controls.
 //
-// State (seeded): joint angles U(-0.5, 0.5) rad, rates U(-1, 1) rad/s, torques U(-10, 10) N m;
+// State (seeded): joint angles U(-0.5, 0.5) rad, rates U(-0.5, 0.5) rad/s, torques U(-10, 10) N m;
 // each pelvis displaced by U(-0.5, 0.5) m with a uniformly random orientation and a body
 // twist U(-1, 1). Conventions mapped (as native-bench/peers/peer_mujoco.cpp): MuJoCo's free
 // joint has qpos = [p; quat (w, x, y, z)] of the body in the world and qvel = [v of the
@@ -173,7 +173,10 @@ function setUp(ours, mj, K, integrator) {
   }
   const rootDof = new Set();
   for (let d = 0; d < nv; ++d) {
-    v[d] = u(-1, 1);
+    // joint rates within +-0.5 rad/s: from angles within +-0.5 rad no Euler joint's middle angle
+    // reaches its gimbal lock (+-pi/2) before the reset at 1 s (at +-1 rad/s one of 100 humans
+    // did, at t = 0.81 s, and our step stops at the non-finite state it gives)
+    v[d] = qIndex[d] >= 0 ? u(-0.5, 0.5) : u(-1, 1);
     if (qIndex[d] >= 0) {
       q[qIndex[d]] = u(-0.5, 0.5);
       tau[d] = u(-10, 10);
