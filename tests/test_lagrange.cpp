@@ -169,6 +169,59 @@ Model makeFourBar() {
   return m;
 }
 
+/// A loop between two hands, hand_a's point p = hand_b's point p (weld: also their orientations
+/// equal), Baumgarte terms off, added to lag: on three random states the accelerations and
+/// multipliers are the dense reduced KKT solve's to 1e-10 relative (dense LU against the
+/// tree factorisation of 39 or 78 DOF plus the rows).
+void expectHandLoopMatchesDenseKkt(const Model& model, LagrangeDynamics& lag, const std::string& hand_a,
+                                   const std::string& hand_b, bool weld, std::mt19937& rng) {
+  const int rh = model.bodyIndex(hand_a), lh = model.bodyIndex(hand_b);
+  ASSERT_GE(rh, 0) << hand_a;
+  ASSERT_GE(lh, 0) << hand_b;
+  lag.setBaumgarte({0.0, 0.0});
+  const Vec3 p(0.0, 0.0, -0.08);
+  if (weld)
+    lag.addLoopWeld(rh, p, lh, p, Mat3::Identity());
+  else
+    lag.addLoopPoint(rh, p, lh, p);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VecX q = model.randomConfiguration(rng);
+    const VecX v = test::randomVector(rng, model.nv);
+    const VecX tau = test::randomVector(rng, model.nv, 10.0);
+    VecX qdd_ref, lam_ref;
+    denseKkt(model, q, v, tau, {{rh, lh, p, p, weld, 7u}}, qdd_ref, lam_ref);
+    const VecX qdd = lag.forwardDynamics(model, q, v, tau);
+    EXPECT_LT(relDiff(qdd, qdd_ref), 1e-10) << "trial " << trial;
+    EXPECT_LT(relDiff(lag.constraintForces(), lam_ref), 1e-10) << "trial " << trial;
+  }
+}
+
+/// The state and result of checkPrescribedDofs.
+struct PrescribedRun {
+  VecX q, v, tau, a;
+};
+
+/// DOF k prescribed to target(k) for every k in dofs, at a random state: the targets are met,
+/// inverse dynamics of the result needs exactly jointTorques() (tau on the free DOFs, tau +
+/// multiplier on the prescribed ones; 1e-8: one solve plus the RNEA sums), and released again
+/// the result is ABA's.
+PrescribedRun checkPrescribedDofs(const Model& model, std::mt19937& rng, const std::vector<int>& dofs,
+                                  double (*target)(int)) {
+  Data d(model);
+  LagrangeDynamics lag(model);
+  PrescribedRun r{model.randomConfiguration(rng), test::randomVector(rng, model.nv),
+                  test::randomVector(rng, model.nv, 10.0), VecX()};
+  for (int k : dofs) lag.prescribeAcceleration(k, target(k));
+  r.a = lag.forwardDynamics(model, r.q, r.v, r.tau);
+  for (int k : dofs) EXPECT_NEAR(r.a[k], target(k), 1e-9 * (1.0 + r.a.norm())) << "dof " << k;
+  EXPECT_LT(relDiff(rnea(model, d, r.q, r.v, r.a), lag.jointTorques()), 1e-8);
+  for (int k = 0; k < model.nv; ++k)
+    if (!lag.isPrescribed(k)) EXPECT_NEAR(lag.jointTorques()[k], r.tau[k], 1e-8 * (1.0 + r.tau.norm())) << "dof " << k;
+  lag.releaseAllDofs();
+  EXPECT_LT(relDiff(lag.forwardDynamics(model, r.q, r.v, r.tau), aba(model, d, r.q, r.v, r.tau)), 1e-9);
+  return r;
+}
+
 }  // namespace
 
 // ---- tree dynamics = ABA, multipliers = RNEA ------------------------------------------------
@@ -204,46 +257,22 @@ TEST(Lagrange, ASceneOfDifferentHumansMatchesAbaAndRnea) {
   ASSERT_EQ(Data(model).groups.size(), 4u);
   std::mt19937 rng(23);
   compareWithAba(model, rng, "three humans");
-  // Prescribed DOFs (joint DOFs of humans 1 and 2) meet their targets; RNEA of the result
-  // needs jointTorques().
-  Data d(model);
-  LagrangeDynamics lag(model);
-  const VecX q = model.randomConfiguration(rng);
-  const VecX v = test::randomVector(rng, model.nv);
-  const VecX tau = test::randomVector(rng, model.nv, 10.0);
+  // Prescribed DOFs in humans 1 and 2
   std::vector<int> dofs;
   for (int k = kHumanDofs + 7; k < model.nv; k += 5) dofs.push_back(k);
-  for (int k : dofs) lag.prescribeAcceleration(k, 0.05 * (k % 13) - 0.3);
-  const VecX a = lag.forwardDynamics(model, q, v, tau);
-  for (int k : dofs) EXPECT_NEAR(a[k], 0.05 * (k % 13) - 0.3, 1e-9 * (1.0 + a.norm())) << "dof " << k;
-  EXPECT_LT(relDiff(rnea(model, d, q, v, a), lag.jointTorques()), 1e-8);
-  // Human 0 has no prescribed DOF: its accelerations are ABA's at the prescribed scene's state
-  // (the humans do not interact).
-  const VecX a0 = aba(model, d, q, v, tau);
-  EXPECT_LT(relDiff(VecX(a.head(kHumanDofs)), VecX(a0.head(kHumanDofs))), 1e-9);
+  const PrescribedRun r = checkPrescribedDofs(model, rng, dofs, [](int k) { return 0.05 * (k % 13) - 0.3; });
+  // Human 0 has none: its accelerations are ABA's at that state (the humans do not interact).
+  Data d(model);
+  const VecX a0 = aba(model, d, r.q, r.v, r.tau);
+  EXPECT_LT(relDiff(VecX(r.a.head(kHumanDofs)), VecX(a0.head(kHumanDofs))), 1e-9);
 }
 
 // An extra row between two humans couples their trees (Faure's Schur complement spans both).
 TEST(Lagrange, HandsOfTwoHumansJoinedMatchDenseKkt) {
   const Model model = buildScene({HumanParams{}, HumanParams{"female", 40, 1.68, 62, "default"}});
-  const int rh = model.bodyIndex("h0/r_hand"), lh = model.bodyIndex("h1/l_hand");
-  ASSERT_GE(rh, 0);
-  ASSERT_GE(lh, 0);
   LagrangeDynamics lag(model);
-  lag.setBaumgarte({0.0, 0.0});
-  const Vec3 p(0.0, 0.0, -0.08);
-  lag.addLoopPoint(rh, p, lh, p);
   std::mt19937 rng(43);
-  for (int trial = 0; trial < 3; ++trial) {
-    const VecX q = model.randomConfiguration(rng);
-    const VecX v = test::randomVector(rng, model.nv);
-    const VecX tau = test::randomVector(rng, model.nv, 10.0);
-    VecX qdd_ref, lam_ref;
-    denseKkt(model, q, v, tau, {{rh, lh, p, p, false, 7u}}, qdd_ref, lam_ref);
-    const VecX qdd = lag.forwardDynamics(model, q, v, tau);
-    EXPECT_LT(relDiff(qdd, qdd_ref), 1e-10) << "trial " << trial;
-    EXPECT_LT(relDiff(lag.constraintForces(), lam_ref), 1e-10) << "trial " << trial;
-  }
+  expectHandLoopMatchesDenseKkt(model, lag, "h0/r_hand", "h1/l_hand", false, rng);
   // Removed: the humans are independent again, and the result is ABA's.
   lag.clearConstraints();
   Data d(model);
@@ -270,28 +299,9 @@ TEST(Lagrange, RejectsBadInput) {
 TEST(Lagrange, PrescribedDofsMeetTargetsAndRneaGivesTheirTorques) {
   std::mt19937 rng(31);
   const Model model = makeRandomTree(rng, 20, true);
-  Data d(model);
-  LagrangeDynamics lag(model);
-  const VecX q = model.randomConfiguration(rng);
-  const VecX v = test::randomVector(rng, model.nv);
-  const VecX tau = test::randomVector(rng, model.nv, 10.0);
   std::vector<int> dofs;
   for (int k = 1; k < model.nv; k += 3) dofs.push_back(k);  // every third DOF, all joint types
-  for (int k : dofs) lag.prescribeAcceleration(k, 0.1 * k - 1.0);
-  const VecX a = lag.forwardDynamics(model, q, v, tau);
-  for (int k : dofs) EXPECT_NEAR(a[k], 0.1 * k - 1.0, 1e-9 * (1.0 + a.norm())) << "dof " << k;
-  // Inverse dynamics of the result needs exactly jointTorques(): tau on the free DOFs and
-  // tau + multiplier on the prescribed ones (1e-8: one solve plus the RNEA sums).
-  const VecX tau_id = rnea(model, d, q, v, a);
-  EXPECT_LT(relDiff(tau_id, lag.jointTorques()), 1e-8);
-  for (int k = 0; k < model.nv; ++k) {
-    if (!lag.isPrescribed(k)) {
-      EXPECT_NEAR(lag.jointTorques()[k], tau[k], 1e-8 * (1.0 + tau.norm()));
-    }
-  }
-  // Released again: back to ABA.
-  lag.releaseAllDofs();
-  EXPECT_LT(relDiff(lag.forwardDynamics(model, q, v, tau), aba(model, d, q, v, tau)), 1e-9);
+  checkPrescribedDofs(model, rng, dofs, [](int k) { return 0.1 * k - 1.0; });
 }
 
 // The constraint bases: duality with S for every joint type at random q, and the layout
@@ -405,25 +415,9 @@ TEST(Lagrange, FourBarMatchesDenseKkt) {
 
 TEST(Lagrange, HumanWithHandsJoinedMatchesDenseKkt) {
   const Model model = buildHuman(HumanParams{});
-  const int rh = model.bodyIndex("r_hand"), lh = model.bodyIndex("l_hand");
-  ASSERT_GE(rh, 0);
-  ASSERT_GE(lh, 0);
   LagrangeDynamics lag(model);
-  lag.setBaumgarte({0.0, 0.0});
-  const Vec3 p(0.0, 0.0, -0.08);
-  lag.addLoopWeld(rh, p, lh, p, Mat3::Identity());
   std::mt19937 rng(42);
-  for (int trial = 0; trial < 3; ++trial) {
-    VecX q = model.randomConfiguration(rng);
-    const VecX v = test::randomVector(rng, model.nv);
-    const VecX tau = test::randomVector(rng, model.nv, 10.0);
-    VecX qdd_ref, lam_ref;
-    denseKkt(model, q, v, tau, {{rh, lh, p, p, true, 7u}}, qdd_ref, lam_ref);
-    const VecX qdd = lag.forwardDynamics(model, q, v, tau);
-    // 39 DOF + 6 rows, dense LU vs the tree factorisation: 1e-10 relative.
-    EXPECT_LT(relDiff(qdd, qdd_ref), 1e-10) << "trial " << trial;
-    EXPECT_LT(relDiff(lag.constraintForces(), lam_ref), 1e-10) << "trial " << trial;
-  }
+  expectHandLoopMatchesDenseKkt(model, lag, "r_hand", "l_hand", true, rng);
 }
 
 // A world pin and both trajectory kinds (3 rows each) on one human at a time t: the
