@@ -94,6 +94,7 @@ export class Plots {
     ]);
     this.charts = [this.energy, this.momentum, this.dof, this.ground];
     this.lastDraw = 0;
+    this.next = 0; // the chart the next redraw draws
   }
 
   /// Show or hide the simulator's charts (motion-capture mode shows its own).
@@ -130,8 +131,10 @@ export class Plots {
   }
 
   /// One sample per chart series, from `sample` (a Float64Array laid out as SAMPLE; non-finite
-  /// values are gaps); the charts redraw when `now` (ms, e.g. the animation frame's time) is
-  /// more than REDRAW_MS after the last redraw.
+  /// values are gaps). The charts redraw about every REDRAW_MS (`now`: ms, e.g. the animation
+  /// frame's time), one chart per frame in turn, REDRAW_MS / 4 apart, so that a frame draws a
+  /// quarter of the charts' work; when frames are further apart than REDRAW_MS (a slow renderer)
+  /// every chart redraws in the frame, as often as before.
   push(sample, now) {
     // (one function with its loops, no helper per chart: V8 optimises it as a whole)
     const charts = this.charts;
@@ -153,17 +156,20 @@ export class Plots {
       }
       c.dirty = true;
     }
-    if (now - this.lastDraw > REDRAW_MS) {
+    const since = now - this.lastDraw;
+    if (since > REDRAW_MS / charts.length) {
       this.lastDraw = now;
-      this.redraw();
+      this.redraw(since > REDRAW_MS ? charts.length : 1);
     }
   }
 
-  /// Redraw the charts with new samples, at once (uPlot's batch: its drawing runs here, inside
-  /// the frame callback, not in a microtask after it; tests/web/perf.mjs counts it as the charts').
-  redraw() {
-    for (let i = 0; i < this.charts.length; ++i) {
-      const c = this.charts[i];
+  /// Redraw the next `n` charts in turn that have new samples (uPlot's batch: its drawing runs
+  /// here, inside the frame callback, not in a microtask after it; tests/web/perf.mjs counts it
+  /// as the charts').
+  redraw(n) {
+    for (let k = 0; k < n; ++k) {
+      const c = this.charts[this.next];
+      this.next = (this.next + 1) % this.charts.length;
       if (c.dirty) c.plot.batch(c.commit);
     }
   }
