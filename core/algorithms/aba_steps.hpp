@@ -71,6 +71,45 @@ inline void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& I
   a[33] = 0.0, a[34] = 0.0, a[35] = m;
 }
 
+/// velocityStep for any other joint (and a tree root): Joint::calc in body coordinates,
+/// rotated to the root's axes. Out of line: the human has one such body (its free root), and
+/// inlined it costs the rotational path registers and a larger frame (callgrind).
+__attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const Transform& Xt, const Inertia& I,
+                                                          const ArticulatedJointCode& code, ArticulatedBody& B,
+                                                          const ArticulatedBody* P, const double* qi, const double* qdi,
+                                                          const Motion& a0) {
+  const int n = J.nv;
+  Transform Xj;
+  MatS S;
+  Motion cJ, vJ;
+  J.calc(qi, qdi, Xj, S, cJ, vJ);
+  if (!P) {  // a root: its own body frame
+    B.R.setIdentity();
+    B.d.setZero();
+    std::copy(S.data(), S.data() + 6 * n, B.S);
+    B.v = vJ;
+    B.c = cJ;  // + v x vJ = vJ x vJ = 0
+    const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
+    B.a = Xup.apply(a0);  // world -> root body
+    B.IA = I.matrix();
+  } else {
+    // Xup = Xj Xtree = (E, r): body axes in the parent E^T, body origin r in parent coordinates.
+    const Mat3 E = code.tree_rotation ? Mat3(Xj.E * Xt.E) : Xj.E;
+    const Vec3 r = code.tree_rotation ? Vec3(Xt.r + Xt.E.transpose() * Xj.r) : Vec3(Xt.r + Xj.r);
+    B.d = P->R * r;
+    B.R = P->R * E.transpose();
+    for (int k = 0; k < n; ++k) Eigen::Map<Motion>(B.S + 6 * k) = rotated(B.R, S.col(k));
+    const Motion vJR = rotated(B.R, vJ);
+    const Motion vp = shiftedMotion(P->v, B.d);
+    B.v = vp + vJR;
+    B.c = rotated(B.R, cJ) + crossMotion(vp, vJR);
+    Mat3 Ib;
+    Vec3 h;
+    inertiaToAligned(I, B.R, B.IA, Ib, h);
+  }
+  B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v (- f_ext: externalForceStep)
+}
+
 /// Pass 1 for body i (RBDA Table 7.1, first loop) in its tree-aligned frame; B is its scratch
 /// entry, P its parent's (nullptr for a tree root), code its Data::joint_code. Fills B.R, B.d
 /// (pose), B.S (6 x nv), B.n, B.angular, B.ball, B.v = v_p (moved to this origin) + S qd,
@@ -125,35 +164,7 @@ inline void velocityStep(const Model& model, const ArticulatedJointCode& code, A
     B.pA.tail<3>() = cross(wi, fI);
     return;
   }
-  Transform Xj;
-  MatS S;
-  Motion cJ, vJ;
-  J.calc(qi, qdi, Xj, S, cJ, vJ);
-  if (!P) {  // a root: its own body frame
-    B.R.setIdentity();
-    B.d.setZero();
-    std::copy(S.data(), S.data() + 6 * n, B.S);
-    B.v = vJ;
-    B.c = cJ;  // + v x vJ = vJ x vJ = 0
-    const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
-    B.a = Xup.apply(a0);  // world -> root body
-    B.IA = I.matrix();
-  } else {
-    // Xup = Xj Xtree = (E, r): body axes in the parent E^T, body origin r in parent coordinates.
-    const Mat3 E = code.tree_rotation ? Mat3(Xj.E * Xt.E) : Xj.E;
-    const Vec3 r = code.tree_rotation ? Vec3(Xt.r + Xt.E.transpose() * Xj.r) : Vec3(Xt.r + Xj.r);
-    B.d = P->R * r;
-    B.R = P->R * E.transpose();
-    for (int k = 0; k < n; ++k) Eigen::Map<Motion>(B.S + 6 * k) = rotated(B.R, S.col(k));
-    const Motion vJR = rotated(B.R, vJ);
-    const Motion vp = shiftedMotion(P->v, B.d);
-    B.v = vp + vJR;
-    B.c = rotated(B.R, cJ) + crossMotion(vp, vJR);
-    Mat3 Ib;
-    Vec3 h;
-    inertiaToAligned(I, B.R, B.IA, Ib, h);
-  }
-  B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v (- f_ext: externalForceStep)
+  generalVelocityStep(J, Xt, I, code, B, P, qi, qdi, a0);
 }
 
 /// The rest of pass 1's pA = v x* I v - f_ext (RBDA Table 7.1) for the bodies [b, e) of a group
