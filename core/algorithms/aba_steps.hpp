@@ -43,7 +43,9 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
 /// IA = the rigid-body inertia I (body coordinates, about the body origin) in the body's
 /// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
 /// [Ibar'  [h']x; [h']x^T  m 1] with Ibar' = R Ibar R^T, h' = R h. Also returns Ibar', h'.
-inline void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
+/// Always inlined: out of line (GCC's choice for this size), each of the 15 calls made pass 1
+/// spill and reload its live vector registers, all caller-saved in the x86-64 ABI (callgrind).
+EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
   // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
   const Mat3 R = Rm;
   const Mat3 Ibar = I.Ibar;
