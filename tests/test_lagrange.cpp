@@ -215,8 +215,11 @@ PrescribedRun checkPrescribedDofs(const Model& model, std::mt19937& rng, const s
   r.a = lag.forwardDynamics(model, r.q, r.v, r.tau);
   for (int k : dofs) EXPECT_NEAR(r.a[k], target(k), 1e-9 * (1.0 + r.a.norm())) << "dof " << k;
   EXPECT_LT(relDiff(rnea(model, d, r.q, r.v, r.a), lag.jointTorques()), 1e-8);
-  for (int k = 0; k < model.nv; ++k)
-    if (!lag.isPrescribed(k)) EXPECT_NEAR(lag.jointTorques()[k], r.tau[k], 1e-8 * (1.0 + r.tau.norm())) << "dof " << k;
+  for (int k = 0; k < model.nv; ++k) {
+    if (!lag.isPrescribed(k)) {
+      EXPECT_NEAR(lag.jointTorques()[k], r.tau[k], 1e-8 * (1.0 + r.tau.norm())) << "dof " << k;
+    }
+  }
   lag.releaseAllDofs();
   EXPECT_LT(relDiff(lag.forwardDynamics(model, r.q, r.v, r.tau), aba(model, d, r.q, r.v, r.tau)), 1e-9);
   return r;
