@@ -138,7 +138,7 @@ void LagrangeDynamics::factor() {
     if (rotational_[i] && m == 3)
       addLinearJointToParent(data_.Xup[i], Sl_[i], D_[p]);  // P = blockdiag(0, Sl)
     else
-      D_[p] += transformInertiaToParent(data_.Xup[i], P);
+      addTransformedInertiaToParent(data_.Xup[i], P, D_[p]);
   }
   // Faure: Y = H^-1 [G^T; 0] column by column (l tree solves) and the Schur complement G Y.
   if (l_ == 0) return;
