@@ -211,12 +211,13 @@ export class ContactView {
       if (this.feet[f].human === h) out[k++] = view[at.feet + at.footStride * f + 4];
     for (; k < 2; ++k) out[k] = NaN;
     const n = Math.min(view[at.contactCount] | 0, this.capacity);
-    let fz = 0;
+    // the sum in out[2], not in a local: Maglev may keep a loop-carried double as a boxed number
+    // (a HeapNumber per addition; seen as 13.6 B per frame in tests/web/browser/alloc.test.mjs)
+    out[2] = 0;
     for (let i = 0; i < n; ++i) {
       const o = at.contacts + at.contactStride * i;
-      if (view[o + 11] < 0 && bodyHuman[view[o + 10] | 0] === h) fz += view[o + 6] * view[o + 5] + view[o + 9];
+      if (view[o + 11] < 0 && bodyHuman[view[o + 10] | 0] === h) out[2] += view[o + 6] * view[o + 5] + view[o + 9];
     }
-    out[2] = fz;
   }
 
   /// For the test hook.

@@ -64,7 +64,7 @@ export function until(page, fn, arg, timeout = 30000) {
 /// A V8 sampling heap profile (CDP HeapProfiler.stopSampling's `profile`) split into bytes per
 /// animation frame by part of the page (tests/web/perf.mjs's header says which), and the
 /// functions that allocated on the frame path. A sample is attributed to the nearest function
-/// with a script (a builtin or API call counts as its caller's).
+/// with a script (a builtin or API call counts as its caller's, named after it: "caller > builtin").
 const PARTS = { hud: 'hud', redraw: 'charts', render: 'draw' };
 export function heapSplit(profile, frames) {
   const bytes = { frame: 0, hud: 0, charts: 0, draw: 0, messages: 0, other: 0, measurement: 0 };
@@ -80,7 +80,7 @@ export function heapSplit(profile, frames) {
     if (node.selfSize) {
       total += node.selfSize;
       bytes[own] += node.selfSize;
-      if (own === 'frame') fns.set(owner, (fns.get(owner) || 0) + node.selfSize);
+      if (own === 'frame') { const key = cf.url ? owner : `${owner} > ${f || '(native)'}`; fns.set(key, (fns.get(key) || 0) + node.selfSize); }
     }
     for (const c of node.children) walk(c, part, owner);
   };
