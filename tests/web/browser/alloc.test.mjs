@@ -6,7 +6,7 @@
 // (tests/web/perf.mjs, "frame path"), with the HUD's text and the charts' redraw (both at most
 // every 150 ms, by design) held off, must stay within ALLOWED: 0 is the aim and what most runs
 // give, but in some Maglev compilations the frame path still boxes a number or two per frame
-// (in about one run of eight: 13.6 B per frame in a loop-carried sum, since fixed, and 29 B under
+// (2 runs of 10, and a CI rehearsal: 13.6 B per frame in a loop-carried sum, since fixed, and 29 B under
 // App.tick, not identified), so the bound is four 16-byte HeapNumbers; the page before this work
 // made 9.9 kB per frame here; an array per frame, or more than a few small objects, exceeds it.
 //
