@@ -19,70 +19,32 @@ namespace anthrodyn {
 
 constexpr int kDynamicSize = -1;
 
-namespace detail {
-// The loops of choleskyFactor / choleskySolve, fully unrolled for a size known at compile time
-// (GCC otherwise keeps the triangular loops of the 6 x 6 free-root factor rolled: ~400
-// instructions for ~60 flops, callgrind on ABA). The same operations in the same order.
-template <int N>
-int choleskyFactorFixed(double* A, int ld) {
-  auto at = [A, ld](int r, int c) -> double& { return A[c * ld + r]; };
-  int bad = -1;
-#pragma GCC unroll 6
-  for (int j = 0; j < N; ++j) {
-    double d = at(j, j);
-#pragma GCC unroll 6
-    for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
-    if (!(d > 0.0) && bad < 0) bad = j;
-    at(j, j) = std::sqrt(d);
-    const double inv = 1.0 / at(j, j);
-#pragma GCC unroll 6
-    for (int i = j + 1; i < N; ++i) {
-      double x = at(i, j);
-#pragma GCC unroll 6
-      for (int k = 0; k < j; ++k) x -= at(i, k) * at(j, k);
-      at(i, j) = x * inv;
-    }
-  }
-  return bad;
-}
-template <int N>
-void choleskySolveFixed(const double* L, double* x, int ld) {
-  auto at = [L, ld](int r, int c) { return L[c * ld + r]; };
-#pragma GCC unroll 6
-  for (int i = 0; i < N; ++i) {
-    double s = x[i];
-#pragma GCC unroll 6
-    for (int k = 0; k < i; ++k) s -= at(i, k) * x[k];
-    x[i] = s / at(i, i);
-  }
-#pragma GCC unroll 6
-  for (int i = N - 1; i >= 0; --i) {
-    double s = x[i];
-#pragma GCC unroll 6
-    for (int k = i + 1; k < N; ++k) s -= at(k, i) * x[k];
-    x[i] = s / at(i, i);
-  }
-}
-}  // namespace detail
-
 /// In-place factor A = L L^T of an n x n SPD matrix: the lower triangle of A becomes L, the
 /// strict upper triangle is left as it was. Returns -1, or the index of the first pivot that
 /// is not positive (the matrix is not positive definite); such a pivot is stored as
 /// sqrt(pivot) (NaN or 0), so a caller that does not check sees NaN/inf propagate like a
 /// singular inverse.
+///
+/// For a size known at compile time (N) every trip count is a constant and the pragmas unroll
+/// the loops fully: without them GCC kept the free root's 6 x 6 factor rolled (~400
+/// instructions for ~60 flops, callgrind on ABA). The same operations in the same order.
 template <int N = kDynamicSize>
 int choleskyFactor(double* A, int ld = N, int n = N) {
-  if constexpr (N != kDynamicSize) return detail::choleskyFactorFixed<N>(A, ld);
+  const int size = N != kDynamicSize ? N : n;
   auto at = [A, ld](int r, int c) -> double& { return A[c * ld + r]; };
   int bad = -1;
-  for (int j = 0; j < n; ++j) {
+#pragma GCC unroll 6
+  for (int j = 0; j < size; ++j) {
     double d = at(j, j);
+#pragma GCC unroll 6
     for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
     if (!(d > 0.0) && bad < 0) bad = j;
     at(j, j) = std::sqrt(d);
     const double inv = 1.0 / at(j, j);
-    for (int i = j + 1; i < n; ++i) {
+#pragma GCC unroll 6
+    for (int i = j + 1; i < size; ++i) {
       double x = at(i, j);
+#pragma GCC unroll 6
       for (int k = 0; k < j; ++k) x -= at(i, k) * at(j, k);
       at(i, j) = x * inv;
     }
@@ -90,22 +52,24 @@ int choleskyFactor(double* A, int ld = N, int n = N) {
   return bad;
 }
 
-/// x <- (L L^T)^-1 x with L from choleskyFactor: forward, then back substitution.
+/// x <- (L L^T)^-1 x with L from choleskyFactor: forward, then back substitution (unrolled
+/// fully for a compile-time size, as choleskyFactor).
 template <int N = kDynamicSize>
 void choleskySolve(const double* L, double* x, int ld = N, int n = N) {
-  if constexpr (N != kDynamicSize) {
-    detail::choleskySolveFixed<N>(L, x, ld);
-    return;
-  }
+  const int size = N != kDynamicSize ? N : n;
   auto at = [L, ld](int r, int c) { return L[c * ld + r]; };
-  for (int i = 0; i < n; ++i) {
+#pragma GCC unroll 6
+  for (int i = 0; i < size; ++i) {
     double s = x[i];
+#pragma GCC unroll 6
     for (int k = 0; k < i; ++k) s -= at(i, k) * x[k];
     x[i] = s / at(i, i);
   }
-  for (int i = n - 1; i >= 0; --i) {
+#pragma GCC unroll 6
+  for (int i = size - 1; i >= 0; --i) {
     double s = x[i];
-    for (int k = i + 1; k < n; ++k) s -= at(k, i) * x[k];
+#pragma GCC unroll 6
+    for (int k = i + 1; k < size; ++k) s -= at(k, i) * x[k];
     x[i] = s / at(i, i);
   }
 }
