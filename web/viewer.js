@@ -13,7 +13,7 @@
 // it unchanged; picking converts hit points back with core.worldToLocal.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { POSE_STRIDE, poseAt } from './pose.js';
+import { POSE_POSITION, POSE_QUATERNION, poseAt, poseOffset } from './pose.js';
 
 const BASE_COLOR = new THREE.Color();
 const SELECTED = new THREE.Color(0xffd43b);
@@ -178,8 +178,8 @@ export class Viewer {
     // with double arguments): the loop allocates nothing at any V8 tier that unboxes doubles.
     const out = this.bodies.instanceMatrix.array, shape = this.visualShape, vb = this.visualBodies;
     for (let i = 0; i < vb.length; ++i) {
-      const o = offset + POSE_STRIDE * vb[i]; // pose.js: [px, py, pz, qx, qy, qz, qw]
-      const qx = view[o + 3], qy = view[o + 4], qz = view[o + 5], qw = view[o + 6];
+      const pose = poseOffset(offset, vb[i]), o = pose + POSE_POSITION, oq = pose + POSE_QUATERNION;
+      const qx = view[oq], qy = view[oq + 1], qz = view[oq + 2], qw = view[oq + 3];
       // rotation matrix of the unit quaternion (as THREE.Matrix4.compose)
       const x2 = qx + qx, y2 = qy + qy, z2 = qz + qz;
       const xx = qx * x2, xy = qx * y2, xz = qx * z2, yy = qy * y2, yz = qy * z2, zz = qz * z2;
@@ -202,7 +202,7 @@ export class Viewer {
     if (this.markers.visible) {
       const mk = this.markers.instanceMatrix.array, nb = this.model.nbodies;
       for (let b = 0; b < nb; ++b) {
-        const o = offset + POSE_STRIDE * b, m = 16 * b; // identity rotation, set once in setModel
+        const o = poseOffset(offset, b) + POSE_POSITION, m = 16 * b; // identity rotation, set once in setModel
         mk[m + 12] = view[o];
         mk[m + 13] = view[o + 1];
         mk[m + 14] = view[o + 2];
@@ -236,7 +236,7 @@ export class Viewer {
   /// coordinates, pose.js): the orbit target follows it, so falling or drifting humans stay in
   /// view. Reads the buffer and writes the vectors' fields itself: allocates nothing.
   follow(view, offset, body) {
-    const o = offset + POSE_STRIDE * body, x = view[o], y = view[o + 1], z = view[o + 2];
+    const o = poseOffset(offset, body) + POSE_POSITION, x = view[o], y = view[o + 1], z = view[o + 2];
     const e = this.core.matrixWorld.elements; // core -> world (affine), as Vector3.applyMatrix4
     const t = this.controls.target;
     const dx = e[0] * x + e[4] * y + e[8] * z + e[12] - t.x;

@@ -1,5 +1,6 @@
-// poseAt (web/pose.js): the one reader of the 7-double body poses [px, py, pz, qx, qy, qz, qw]
-// of the Simulation frame buffer and the Mocap buffer.
+// web/pose.js: the 7-double body poses [px, py, pz, qx, qy, qz, qw] of the Simulation frame
+// buffer and the Mocap buffer, read by poseAt (through poseOffset and the field offsets that the
+// viewer's in-place loops use too, so these tests check the layout for both).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as THREE from 'three';
