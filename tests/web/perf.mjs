@@ -29,6 +29,8 @@
 //  * the page's own per-frame work: the time of each animation-frame callback minus the
 //    WebGL submission (viewer.render) minus the physics it ran (before: sim.step);
 //    median / 95th percentile / max, and the submission time itself (GPU time is not seen);
+//    timed with no profiler attached, then again (for comparison: "sampled") in the next window,
+//    where the heap profiler below runs and slows whatever allocates;
 //  * JavaScript allocation on the page: the V8 sampling heap profiler (CDP; young and old
 //    garbage included), bytes per animation frame, split by where the sample was taken:
 //      frame path   under the frame callback (App.tick), except the three below: reading the
@@ -181,17 +183,12 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
     a.play(true);
   }, { speed, kind: p.kind, draw, timings });
   await p.page.waitForTimeout(settleMs);
-  let cdp = null;
-  if (heap) {
-    cdp = await p.page.context().newCDPSession(p.page);
-    await cdp.send('HeapProfiler.enable');
-    await cdp.send('HeapProfiler.startSampling', {
-      samplingInterval: SAMPLING, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
-    });
-  }
-  const r = await p.page.evaluate(async ({ ms, timings, kind }) => {
-    const a = window.anthrodyn, P = window.__perf, rec = P.rec;
+  // One measurement window of `ms`: sim/wall, fps and (timings) the per-frame times.
+  const measure = (ms) => p.page.evaluate(async ({ ms, timings, kind }) => {
+    const a = window.anthrodyn, P = window.__perf;
     const time = () => (kind === 'worker' ? a.time() : a.sim.time());
+    const rec = (P.rec = { work: [], render: [], interval: [], plain: [], periodic: [] });
+    P.last = 0;
     P.on = true;
     const s0 = time(), f0 = a.frames(), w0 = performance.now();
     await new Promise((res) => setTimeout(res, ms));
@@ -210,11 +207,24 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
       out.interval = stats(rec.interval);
     }
     return out;
-  }, { ms: APP_MS, timings, kind: p.kind });
+  }, { ms, timings, kind: p.kind });
+  // The times come from a window without the heap profiler: it captures a stack per sampled
+  // allocation (every SAMPLING bytes on average), which makes code that allocates slower by
+  // far more than it costs without it (uPlot's redraw: 0.6 ms alone, 18 ms sampled at 64 B).
+  const r = await measure(APP_MS);
   if (heap) {
+    const cdp = await p.page.context().newCDPSession(p.page);
+    await cdp.send('HeapProfiler.enable');
+    await cdp.send('HeapProfiler.startSampling', {
+      samplingInterval: SAMPLING, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
+    });
+    const h = await measure(APP_MS);
     const { profile } = await cdp.send('HeapProfiler.stopSampling');
-    Object.assign(r, heapSplit(profile, Math.max(r.frames, 1)));
+    Object.assign(r, heapSplit(profile, Math.max(h.frames, 1)));
     r.heapBytesPerSecond = r.heapTotal / (APP_MS / 1000);
+    // the frame times while sampled (what this script reported as the page work before it
+    // measured them apart)
+    if (timings) r.sampled = { work: h.work, workPlain: h.workPlain, workPeriodic: h.workPeriodic };
     // Again with the HUD and the charts' redraw held off: an optimising tier may inline them
     // into the frame callback, and then their bytes count as the frame path's above. (This
     // build's HUD and redraw wait on these two times; an older build's HUD cannot be held off.)
@@ -231,8 +241,8 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
     const held = (await cdp.send('HeapProfiler.stopSampling')).profile;
     const frames = (await p.page.evaluate(() => window.anthrodyn.frames())) - f0;
     await cdp.detach();
-    const h = heapSplit(held, Math.max(frames, 1));
-    r.heapHeldOff = { frames, framePath: h.heapFramePath, hud: h.heapHud, charts: h.heapCharts, functions: h.heapFramePathFunctions };
+    const hs = heapSplit(held, Math.max(frames, 1));
+    r.heapHeldOff = { frames, framePath: hs.heapFramePath, hud: hs.heapHud, charts: hs.heapCharts, functions: hs.heapFramePathFunctions };
   }
   await p.page.evaluate(() => window.anthrodyn.play(false));
   return r;
@@ -388,6 +398,13 @@ if (ONLY.has('frame')) {
       const r = get('frame', b.name, (x) => x.draw === draw);
       const w = (x) => (x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
       console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(r.workPlain)} | ${w(r.workPeriodic)} |`);
+    }
+  console.log('\nthe same while the heap profiler samples (it slows code that allocates): all frames | frames without the HUD or the chart redraw | frames with either');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('frame', b.name, (x) => x.draw === draw), q = r.sampled;
+      const w = (x) => (x && x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(q && q.work)} | ${w(q && q.workPlain)} | ${w(q && q.workPeriodic)} |`);
     }
   console.log('\nframe path: the functions that allocated [B per frame]; then the frame path with the HUD and the chart redraw held off (frames): B per frame, by function');
   for (const draw of [true, false])
