@@ -2,8 +2,8 @@
 // number of samples (plots.js's uPlot path builder; no DOM, so tests/web/node/decimate.test.mjs
 // runs it in Node).
 //
-// Samples are mapped to canvas pixels as uPlot maps them (linear scales, Math.round as its
-// pxAlign: 1) and, per pixel column, reduced to the line's way through the column: the first
+// Samples are mapped to canvas pixels as uPlot maps them (linear scales, the same arithmetic,
+// Math.round as its pxAlign: 1) and, per pixel column, reduced to the line's way through the column: the first
 // sample's pixel row (where the line from the previous column arrives), the column's lowest and
 // highest rows, the last sample's row (where the line leaves). That is the same set of pixels the
 // full polyline covers, so a spike of one sample survives; min and max per column are exact.
@@ -23,9 +23,8 @@ export const MAP = Object.freeze({ xMin: 0, xMax: 1, left: 2, width: 3, yMin: 4,
 export function columnLine(xs, ys, i0, i1, map, out) {
   const xMin = map[MAP.xMin], left = map[MAP.left], width = map[MAP.width];
   const yMin = map[MAP.yMin], top = map[MAP.top], height = map[MAP.height];
-  const dx = map[MAP.xMax] - xMin, dy = map[MAP.yMax] - yMin;
-  const kx = dx > 0 ? width / dx : 0, ky = dy > 0 ? height / dy : 0; // (a zero range: one column / row)
-  const bottom = top + height;
+  // (a zero range: everything in the first column / the bottom row)
+  const dx = map[MAP.xMax] - xMin > 0 ? map[MAP.xMax] - xMin : Infinity, dy = map[MAP.yMax] - yMin > 0 ? map[MAP.yMax] - yMin : Infinity;
   let n = 0; // entries written
   let open = false, col = 0, first = 0, lo = 0, hi = 0, last = 0; // the column being reduced
   for (let i = i0; i <= i1; ++i) {
@@ -36,8 +35,9 @@ export function columnLine(xs, ys, i0, i1, map, out) {
       if (n > 0 && out[n - 2] === out[n - 2]) { out[n++] = NaN; out[n++] = NaN; } // (once, after a point)
       continue;
     }
-    const cx = Math.round(left + (xs[i] - xMin) * kx);
-    const py = Math.round(bottom - (y - yMin) * ky);
+    // (uPlot's valToPos, operation for operation: the same rounding at a half pixel)
+    const cx = Math.round(left + width * ((xs[i] - xMin) / dx));
+    const py = Math.round(top + height * (1 - (y - yMin) / dy));
     if (open && cx === col) {
       if (py < lo) lo = py;
       else if (py > hi) hi = py;

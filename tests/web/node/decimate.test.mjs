@@ -23,6 +23,14 @@ function mapOf(xs, ys) {
   return m;
 }
 
+/// uPlot's valToPos for x and y, rounded to whole pixels (its pxAlign: 1).
+function pixels(map) {
+  return {
+    px: (x) => Math.round(map[MAP.left] + map[MAP.width] * ((x - map[MAP.xMin]) / (map[MAP.xMax] - map[MAP.xMin]))),
+    py: (y) => Math.round(map[MAP.top] + map[MAP.height] * (1 - (y - map[MAP.yMin]) / (map[MAP.yMax] - map[MAP.yMin]))),
+  };
+}
+
 /// columnLine's output as strokes: arrays of [x, y] points, split at the breaks.
 function strokes(out, n) {
   const s = [[]];
@@ -33,14 +41,15 @@ function strokes(out, n) {
   return s.filter((x) => x.length);
 }
 
-/// The full polyline of every sample in pixels (as uPlot draws it without decimation), as strokes.
+/// The full polyline of every sample in pixels (as uPlot draws it without decimation: its
+/// valToPos, rounded), as strokes.
 function fullStrokes(xs, ys, map) {
-  const kx = map[MAP.width] / (map[MAP.xMax] - map[MAP.xMin]), ky = map[MAP.height] / (map[MAP.yMax] - map[MAP.yMin]);
+  const { px, py } = pixels(map);
   const s = [[]];
   for (let i = 0; i < xs.length; ++i) {
     const y = ys[i];
     if (y === null || !Number.isFinite(y)) { s.push([]); continue; }
-    s[s.length - 1].push([Math.round(map[MAP.left] + (xs[i] - map[MAP.xMin]) * kx), Math.round(map[MAP.top] + map[MAP.height] - (y - map[MAP.yMin]) * ky)]);
+    s[s.length - 1].push([px(xs[i]), py(y)]);
   }
   return s.filter((x) => x.length);
 }
@@ -78,8 +87,7 @@ test('a spike of one sample survives decimation', () => {
     const xs = times(6000), ys = new Float64Array(6000);
     ys[at] = 1; // one sample of 6000 in 300 columns (20 per column)
     const { map, got } = run(xs, ys);
-    const col = Math.round(LEFT + ((xs[at] - map[MAP.xMin]) * WIDTH) / (map[MAP.xMax] - map[MAP.xMin]));
-    const top = Math.round(TOP + HEIGHT - ((1 - map[MAP.yMin]) * HEIGHT) / (map[MAP.yMax] - map[MAP.yMin]));
+    const { px, py } = pixels(map), col = px(xs[at]), top = py(1);
     assert.equal(got.length, 1);
     assert.ok(got[0].some(([x, y]) => x === col && y === top), `the spike at sample ${at} is drawn at (${col}, ${top})`);
     assert.ok(got[0].length <= 6, `${got[0].length} points: a flat line and one spike`);
