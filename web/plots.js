@@ -9,6 +9,7 @@
 // series with one in its window is handed over as a plain array with nulls, made at the redraw.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import { MAP, columnLine } from './decimate.js';
 
 const WINDOW = 600; // samples kept per chart
 const REDRAW_MS = 150;
@@ -33,6 +34,15 @@ function padRange(lo, hi) {
 /// A chart; idx: the sample entries of its series (x first).
 function makeChart(el, title, idx, series, scales) {
   const width = el.clientWidth || 320;
+  // per series (x first) its window [0, count) and the sample count when it last held a gap
+  const n = series.length + 1;
+  const rows = Array.from({ length: n }, () => new Float64Array(WINDOW));
+  const c = { idx, rows, gapAt: new Float64Array(n).fill(-Infinity), finiteAt: new Float64Array(n).fill(-Infinity), count: 0, pushed: 0, dirty: false, data: [], views: [], nulls: [] };
+  // the path builder's scratch: the pixel mapping, the line's points, a result per series
+  c.map = new Float64Array(MAP.length);
+  c.line = new Float64Array(2 * WINDOW);
+  c.paths = Array.from({ length: n }, () => ({ stroke: null, fill: null, clip: null, band: null, gaps: null, flags: 1 }));
+  const paths = lineBuilder(c);
   const opts = {
     title,
     width,
@@ -46,12 +56,8 @@ function makeChart(el, title, idx, series, scales) {
       { stroke: '#aab', grid: { stroke: '#2a3038' }, size: 60, space: 18 },
       ...(scales && scales.tau ? [{ scale: 'tau', side: 1, stroke: '#e599f7', grid: { show: false }, size: 52, space: 18 }] : []),
     ],
-    series: [{ label: 't [s]' }, ...series.map((x) => ({ points: { show: false }, ...x }))],
+    series: [{ label: 't [s]' }, ...series.map((x) => ({ points: { show: false }, paths, ...x }))],
   };
-  // per series (x first) its window [0, count) and the sample count when it last held a gap
-  const n = series.length + 1;
-  const rows = Array.from({ length: n }, () => new Float64Array(WINDOW));
-  const c = { idx, rows, gapAt: new Float64Array(n).fill(-Infinity), finiteAt: new Float64Array(n).fill(-Infinity), count: 0, pushed: 0, dirty: false, data: [], views: [], nulls: [] };
   c.plot = new uPlot(opts, chartData(c), el);
   c.commit = () => c.plot.setData(chartData(c)); // (made once: a redraw needs no closure)
   return c;
@@ -173,6 +179,38 @@ export class Plots {
       if (c.dirty) c.plot.batch(c.commit);
     }
   }
+}
+
+/// uPlot's path builder for a chart's series (made once per chart): the line at the resolution
+/// it is drawn, at most four points per pixel column (decimate.js: the same pixels as a point per
+/// sample; 600 samples over 300 columns, most of them flat at this height, come to a few dozen
+/// points), from the data uPlot holds (a Float64Array, or an array with null for gaps). Its
+/// scales are linear and horizontal (uPlot's defaults, as all here). One Path2D per series and
+/// redraw; nothing else is allocated.
+function lineBuilder(c) {
+  return (u, si, i0, i1) => {
+    const b = u.bbox, sx = u.scales[u.series[0].scale], sy = u.scales[u.series[si].scale], map = c.map, line = c.line;
+    map[MAP.xMin] = sx.min;
+    map[MAP.xMax] = sx.max;
+    map[MAP.left] = b.left;
+    map[MAP.width] = b.width;
+    map[MAP.yMin] = sy.min;
+    map[MAP.yMax] = sy.max;
+    map[MAP.top] = b.top;
+    map[MAP.height] = b.height;
+    const n = columnLine(u.data[0], u.data[si], i0, i1, map, line);
+    const path = new Path2D();
+    let up = true; // the next point starts a stroke
+    for (let k = 0; k < n; k += 2) {
+      const x = line[k];
+      if (x !== x) up = true; // a gap
+      else if (up) { path.moveTo(x, line[k + 1]); up = false; }
+      else path.lineTo(x, line[k + 1]);
+    }
+    const r = c.paths[si];
+    r.stroke = path;
+    return r;
+  };
 }
 
 /// The chart's data for uPlot (at a redraw): each series' window, a view of its Float64Array
