@@ -9,7 +9,7 @@
 // full polyline covers, so a spike of one sample survives; min and max per column are exact.
 // Points that add nothing are left out: one equal to the point before it, and the middle one of
 // three on a horizontal line (a flat stretch is one segment, not a point per column).
-// A null or non-finite sample is a gap: the line stops before it and starts again after it.
+// A non-finite sample is a gap: the line stops before it and starts again after it.
 
 /// Indices into columnLine's `map` (a Float64Array of MAP.length): the x and y scales' ranges
 /// and the plot area in canvas pixels (uPlot's u.scales[key].min/max and u.bbox).
@@ -18,8 +18,9 @@ export const MAP = Object.freeze({ xMin: 0, xMax: 1, left: 2, width: 3, yMin: 4,
 /// The line of samples (xs[i], ys[i]), i in [i0, i1] (xs ascending), in canvas pixels, into
 /// `out` as (x, y) pairs, a (NaN, NaN) pair where the line breaks at a gap. Returns the number of
 /// entries written (twice the points and breaks): at most 2 (i1 - i0 + 1), and at most 8 per
-/// pixel column plus 2 per gap. ys: a Float64Array or an array with null for gaps.
-/// Allocates nothing (the numbers are small integers: V8 keeps them unboxed).
+/// pixel column plus 2 per gap. xs, ys: Float64Arrays, ys non-finite at gaps (not null: with
+/// a comparison against null here V8 boxed each sample, 5 kB per redraw frame at 600 samples).
+/// Allocates nothing (measured on the page: tests/web/perf.mjs, "charts").
 export function columnLine(xs, ys, i0, i1, map, out) {
   const xMin = map[MAP.xMin], left = map[MAP.left], width = map[MAP.width];
   const yMin = map[MAP.yMin], top = map[MAP.top], height = map[MAP.height];
@@ -29,7 +30,7 @@ export function columnLine(xs, ys, i0, i1, map, out) {
   let open = false, col = 0, first = 0, lo = 0, hi = 0, last = 0; // the column being reduced
   for (let i = i0; i <= i1; ++i) {
     const y = ys[i];
-    if (y === null || y === undefined || y - y !== 0) { // a gap (y - y: NaN for ±Infinity and NaN)
+    if (y - y !== 0) { // a gap (y - y: NaN for ±Infinity and NaN)
       if (open) n = column(out, n, col, first, lo, hi, last);
       open = false;
       if (n > 0 && out[n - 2] === out[n - 2]) { out[n++] = NaN; out[n++] = NaN; } // (once, after a point)

@@ -184,7 +184,7 @@ export class Plots {
 /// uPlot's path builder for a chart's series (made once per chart): the line at the resolution
 /// it is drawn, at most four points per pixel column (decimate.js: the same pixels as a point per
 /// sample; 600 samples over 300 columns, most of them flat at this height, come to a few dozen
-/// points), from the data uPlot holds (a Float64Array, or an array with null for gaps). Its
+/// points), from the chart's own windows (u.data's samples, but NaN rather than null at a gap). Its
 /// scales are linear and horizontal (uPlot's defaults, as all here). One Path2D per series and
 /// redraw; nothing else is allocated.
 function lineBuilder(c) {
@@ -198,7 +198,7 @@ function lineBuilder(c) {
     map[MAP.yMax] = sy.max;
     map[MAP.top] = b.top;
     map[MAP.height] = b.height;
-    const n = columnLine(u.data[0], u.data[si], i0, i1, map, line);
+    const n = columnLine(c.views[0], c.views[si], i0, i1, map, line);
     const path = new Path2D();
     let up = true; // the next point starts a stroke
     for (let k = 0; k < n; k += 2) {

@@ -10,7 +10,7 @@ import { MAP, columnLine } from '../../../web/decimate.js';
 const LEFT = 60, WIDTH = 300, TOP = 17, HEIGHT = 58;
 
 function mapOf(xs, ys) {
-  const fin = ys.filter((y) => y !== null && Number.isFinite(y));
+  const fin = [...ys].filter((y) => Number.isFinite(y));
   const m = new Float64Array(MAP.length);
   m[MAP.xMin] = xs[0];
   m[MAP.xMax] = xs[xs.length - 1];
@@ -48,7 +48,7 @@ function fullStrokes(xs, ys, map) {
   const s = [[]];
   for (let i = 0; i < xs.length; ++i) {
     const y = ys[i];
-    if (y === null || !Number.isFinite(y)) { s.push([]); continue; }
+    if (!Number.isFinite(y)) { s.push([]); continue; }
     s[s.length - 1].push([px(xs[i]), py(y)]);
   }
   return s.filter((x) => x.length);
@@ -80,7 +80,7 @@ function run(xs, ys) {
   return { map, out, n, got: strokes(out, n), full: fullStrokes(xs, ys, map) };
 }
 
-const times = (count) => Array.from({ length: count }, (_, i) => i * 0.001);
+const times = (count) => Float64Array.from({ length: count }, (_, i) => i * 0.001);
 
 test('a spike of one sample survives decimation', () => {
   for (const at of [0, 1, 2999, 3000, 5998, 5999]) {
@@ -102,7 +102,7 @@ test('min and max per pixel column are exact: the same pixels as the full polyli
     const shapes = [
       xs.map(() => rand() * 10 - 5), // noise
       xs.map((t) => Math.sin(40 * t) + 0.01 * rand()), // smooth
-      xs.map((t, i) => (i % 97 === 0 ? 50 : 0) + t), // sparse spikes on a ramp
+      xs.map((t) => (Math.round(t * 1000) % 97 === 0 ? 50 : 0) + t), // sparse spikes on a ramp
       xs.map(() => 3), // flat
     ];
     for (const ys of shapes) {
@@ -120,12 +120,12 @@ test('a flat line is one segment; a rounded-flat one too', () => {
   assert.equal(run(xs, xs.map((t, i) => 2 + (i % 2) * 1e-9)).n, 4, 'noise below a pixel is not a point per column');
 });
 
-test('gaps (null, NaN, Infinity) break the line; nothing crosses a gap', () => {
+test('gaps (NaN, ±Infinity) break the line; nothing crosses a gap', () => {
   const xs = times(600);
-  const ys = xs.map((t) => Math.cos(10 * t));
-  ys[0] = null; // leading gap: no break before the first point
+  const ys = Float64Array.from(xs, (t) => Math.cos(10 * t));
+  ys[0] = NaN; // leading gap: no break before the first point
   ys[100] = NaN;
-  ys[101] = null; // two gaps in a row: one break
+  ys[101] = Infinity; // two gaps in a row: one break
   ys[300] = Infinity;
   ys[599] = -Infinity; // trailing gap: no break after the last point
   const { got, full, out, n } = run(xs, ys);
@@ -133,10 +133,7 @@ test('gaps (null, NaN, Infinity) break the line; nothing crosses a gap', () => {
   assert.deepEqual(coverage(got), coverage(full));
   assert.ok(!Number.isNaN(out[0]) && !Number.isNaN(out[n - 2]), 'no break at either end');
   for (let k = 2; k < n; k += 2) assert.ok(!(Number.isNaN(out[k]) && Number.isNaN(out[k - 2])), 'no two breaks in a row');
-  const typed = Float64Array.from(ys, (y) => (y === null ? NaN : y));
-  const r = run(xs, typed);
-  assert.deepEqual(r.got, got, 'NaN in a Float64Array is a gap as null is');
-  assert.equal(run(xs, xs.map(() => null)).n, 0, 'all gaps: nothing drawn');
+  assert.equal(run(xs, new Float64Array(600).fill(NaN)).n, 0, 'all gaps: nothing drawn');
 });
 
 test('a zero range (one sample, a constant with yMin = yMax) draws in one column / row', () => {
@@ -145,6 +142,6 @@ test('a zero range (one sample, a constant with yMin = yMax) draws in one column
   map[MAP.yMin] = map[MAP.yMax] = 2;
   map[MAP.left] = LEFT; map[MAP.width] = WIDTH; map[MAP.top] = TOP; map[MAP.height] = HEIGHT;
   const out = new Float64Array(4);
-  assert.equal(columnLine([1], [2], 0, 0, map, out), 2);
+  assert.equal(columnLine(Float64Array.of(1), Float64Array.of(2), 0, 0, map, out), 2);
   assert.deepEqual([...out.subarray(0, 2)], [LEFT, TOP + HEIGHT]);
 });
