@@ -29,8 +29,10 @@
 //  * the page's own per-frame work: the time of each animation-frame callback minus the
 //    WebGL submission (viewer.render) minus the physics it ran (before: sim.step);
 //    median / 95th percentile / max, and the submission time itself (GPU time is not seen);
-//    timed with no profiler attached, then again (for comparison: "sampled") in the next window,
-//    where the heap profiler below runs and slows whatever allocates;
+//    timed with no profiler attached; then the thread's CPU time per frame from a Chrome trace
+//    (FireAnimationFrame's tdur: on a loaded machine the wall-time tail is mostly the OS running
+//    something else); then again (for comparison: "sampled") while the heap profiler below runs,
+//    which slows whatever allocates;
 //  * JavaScript allocation on the page: the V8 sampling heap profiler (CDP; young and old
 //    garbage included), bytes per animation frame, split by where the sample was taken:
 //      frame path   under the frame callback (App.tick), except the three below: reading the
@@ -153,7 +155,7 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
     // later, they would change the objects' shapes under V8's optimised frame code, which
     // would then run deoptimised (and allocate) during the measurement.
     // (named perf*: the heap attribution leaves the wrappers' own allocations out)
-    const P = (window.__perf = { on: false, rec: { work: [], render: [], interval: [], plain: [], periodic: [] }, acc: new Float64Array(2), last: 0, restore: null });
+    const P = (window.__perf = { on: false, mark: false, rec: { work: [], render: [], interval: [], plain: [], periodic: [] }, acc: new Float64Array(2), last: 0, restore: null });
     if (timings && !app.__perfWrapped) {
       app.__perfWrapped = true;
       const acc = P.acc; // render, step [ms] in this frame
@@ -164,6 +166,12 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
       const tick = app.tick;
       app.tick = function perfTick(...x) {
         const Q = window.__perf;
+        if (Q.mark) { // (the traced window: mark the frames that made the HUD or redrew)
+          const hud0 = this.hudAt, draw0 = this.plots.lastDraw, oldHud = this.hudAt === undefined && this.frames % 10 === 0;
+          tick.apply(this, x);
+          if (oldHud || this.hudAt !== hud0 || this.plots.lastDraw !== draw0) performance.mark('perfPeriodic');
+          return;
+        }
         if (!Q.on) return tick.apply(this, x);
         acc[0] = acc[1] = 0;
         const t0 = performance.now();
@@ -212,6 +220,30 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
   // allocation (every SAMPLING bytes on average), which makes code that allocates slower by
   // far more than it costs without it (uPlot's redraw: 0.6 ms alone, 18 ms sampled at 64 B).
   const r = await measure(APP_MS);
+  // The thread's CPU time per animation frame (a Chrome trace: FireAnimationFrame's tdur; wall
+  // time minus the time the OS ran something else, which on a loaded machine is most of the
+  // tail of the times above). The whole callback: the WebGL submission included.
+  if (timings) {
+    const cdp = await p.page.context().newCDPSession(p.page);
+    const events = [];
+    cdp.on('Tracing.dataCollected', (e) => { for (const x of e.value) if (x.name === 'FireAnimationFrame' || x.name === 'perfPeriodic') events.push(x); });
+    const done = new Promise((res) => cdp.once('Tracing.tracingComplete', res));
+    await cdp.send('Tracing.start', { traceConfig: { includedCategories: ['devtools.timeline', 'blink.user_timing'] }, transferMode: 'ReportEvents' });
+    await p.page.evaluate(() => { window.__perf.mark = true; });
+    await p.page.waitForTimeout(APP_MS);
+    await p.page.evaluate(() => { window.__perf.mark = false; performance.clearMarks('perfPeriodic'); });
+    await cdp.send('Tracing.end');
+    await done;
+    await cdp.detach();
+    const frames = events.filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && e.tdur !== undefined);
+    const marks = events.filter((e) => e.name === 'perfPeriodic').map((e) => e.ts);
+    const periodic = (e) => marks.some((t) => t >= e.ts && t <= e.ts + e.dur);
+    const stats = (x) => {
+      const v = x.map((e) => e.tdur / 1000).sort((a, b) => a - b);
+      return v.length ? { median: v[v.length >> 1], p95: v[Math.floor(0.95 * (v.length - 1))], max: v[v.length - 1], n: v.length } : { n: 0 };
+    };
+    r.cpu = { work: stats(frames), workPlain: stats(frames.filter((e) => !periodic(e))), workPeriodic: stats(frames.filter(periodic)) };
+  }
   if (heap) {
     const cdp = await p.page.context().newCDPSession(p.page);
     await cdp.send('HeapProfiler.enable');
@@ -398,6 +430,13 @@ if (ONLY.has('frame')) {
       const r = get('frame', b.name, (x) => x.draw === draw);
       const w = (x) => (x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
       console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(r.workPlain)} | ${w(r.workPeriodic)} |`);
+    }
+  console.log('\nthread CPU time of the frame callback [ms] (Chrome trace; the WebGL submission included, what the OS ran instead left out): all frames | frames without the HUD or the chart redraw | frames with either');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const r = get('frame', b.name, (x) => x.draw === draw), q = r.cpu;
+      const w = (x) => (x && x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(q && q.work)} | ${w(q && q.workPlain)} | ${w(q && q.workPeriodic)} |`);
     }
   console.log('\nthe same while the heap profiler samples (it slows code that allocates): all frames | frames without the HUD or the chart redraw | frames with either');
   for (const draw of [true, false])
