@@ -7,6 +7,8 @@
 // shifts in place (copyWithin) and the sample comes in as a Float64Array. uPlot takes typed
 // arrays; a non-finite value is a gap, which uPlot only knows as null in a plain array, so a
 // series with one in its window is handed over as a plain array with nulls, made at the redraw.
+// uPlot draws each line from the path builder below (decimate.js: at most four points per pixel
+// column, the same pixels as a point per sample), not from a lineTo per sample.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { MAP, columnLine } from './decimate.js';
