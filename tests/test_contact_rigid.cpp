@@ -275,8 +275,9 @@ MatX blockDiagonal(const RigidContactSolver& rs) {
 /// equals the block of J M^-1 J^T (J_F M_FF^-1 J_F^T) from CRBA over the whole scene to 1e-10, whose
 /// entries between islands are zero; the per-island PGS impulses equal the dense whole-scene PGS
 /// on the assembled G and the solver's whole-scene mode (setIslands(false): the one-block solve
-/// of before) to 1e-12 (a fixed number of sweeps: tolerance 1e-300), the recorded forces too, and
-/// so do the drift projection's impulses.
+/// of before) to 1e-12 (tolerance 1e-300: each runs until a sweep changes nothing), the recorded
+/// forces too, and so do the drift projection's impulses; the solver's sweep count is the most
+/// its islands' PGS take.
 void expectIslandsMatchTheDenseScene(std::mt19937& rng, const std::vector<std::pair<int, int>>& links, int islands,
                                      const std::vector<int>& first) {
   IslandScene sc = islandScene(rng, links);
@@ -366,7 +367,19 @@ void expectIslandsMatchTheDenseScene(std::mt19937& rng, const std::vector<std::p
     const double lscale = std::max(1e-3, lambda.cwiseAbs().maxCoeff());
     EXPECT_LT((rs.impulses().head(3 * n) - lambda).cwiseAbs().maxCoeff(), 1e-12 * lscale)
         << islands << " islands, route " << route;
-    EXPECT_EQ(rs.stats().iterations, st.iterations);
+    // sweeps: the most any island's PGS takes on its own block. At tolerance 1e-300 a PGS stops
+    // at the first sweep that changes nothing, so the dense solve on the whole G may stop one
+    // sweep apart: its rows' dot products are longer and round differently.
+    int sweeps = 0;
+    for (int i = 0; i < isl.count(); ++i) {
+      const int s0 = isl.start(i), k = isl.size(i);
+      VecX li = VecX::Zero(3 * k);
+      sweeps = std::max(sweeps, projectedGaussSeidel(rs.delassusBlock(i), w0.segment(3 * s0, 3 * k), b.segment(s0, k),
+                                                     mu.segment(s0, k), k, p.max_iterations, p.tolerance, li)
+                                    .iterations);
+    }
+    EXPECT_EQ(rs.stats().iterations, sweeps) << islands << " islands, route " << route;
+    EXPECT_LE(std::abs(rs.stats().iterations - st.iterations), 1) << islands << " islands, route " << route;
     VecX lw(3 * n);  // the one-block solve, back from its (contact-order) slots to rs's slots
     for (int s = 0; s < n; ++s) lw.segment<3>(3 * s) = whole.impulses().segment<3>(3 * isl.contact(s));
     EXPECT_LT((rs.impulses().head(3 * n) - lw).cwiseAbs().maxCoeff(), 1e-12 * lscale)
