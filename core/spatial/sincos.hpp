@@ -13,6 +13,11 @@
 
 namespace anthrodyn {
 
+/// Always inlined (GCC and Clang; ABA's pass 1 calls it once per joint axis): out of line it
+/// cost 107 instructions per ABA call on the human (callgrind, 20 863 -> 20 756).
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 inline void sinCos(double x, double& s, double& c) {
   const double ax = std::fabs(x);
   if (!(ax < 1073741824.0)) {
