@@ -4,6 +4,7 @@
 //   projectInertia<N, Angular>  U = IA S (6 x N), D = S^T U (N x N); Angular: S = [s; 0], so
 //                               U = IA(:, 0:3) s and D = s^T U(0:3, :)
 //   articulatedInertia<N>       Ia = IA - U D^-1 U^T, pa = pA + Ia c + U D^-1 u
+//   inertiaApply                p + I x (a body passing its whole IA on; hybrid's f = IA a + pA)
 //   shiftToParent               IA_p += X^T Ia X, pA_p += X^T pa for the translation X from the
 //                               parent's origin to the body's (no rotation); shiftLinearToParent
 //                               the same for Ia = [0 0; 0 L] (ball joints)
@@ -12,8 +13,8 @@
 // projections are Eigen fixed-size products (AVX2/FMA packets with -march=x86-64-v3),
 // shiftToParent plain scalar code with one vectorised 6 x 6 accumulation into the parent.
 // These are kernels::scalar::*, the reference; a wasm build with -msimd128 (__wasm_simd128__)
-// calls instead the f64x2 versions of projectInertia and
-// articulatedInertia in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm SIMD packets), with
+// calls instead the f64x2 versions of projectInertia,
+// articulatedInertia and inertiaApply in aba_kernels_simd128.hpp (Eigen 3.4.0 has no wasm SIMD packets), with
 // the same signatures: kernels::projectInertia etc. name whichever the build uses. Native
 // builds use the scalar ones, unchanged.
 #pragma once
@@ -142,6 +143,15 @@ EIGEN_ALWAYS_INLINE void articulatedInertia(const double* IA, const double* pA, 
   pam.noalias() += W * Eigen::Map<const VecN<N>>(u);
 }
 
+/// out = p + I x for a 6 x 6 I and 6-vectors, out distinct from p and x: pa = pA + IA c of a
+/// body that passes its whole inertia on (pass 2), f = pA + IA a across a joint with
+/// prescribed DOFs (hybrid dynamics, pass 3).
+EIGEN_ALWAYS_INLINE void inertiaApply(const double* I, const double* x, const double* p, double* out) {
+  Eigen::Map<Vec6> y(out);
+  y = Eigen::Map<const Vec6>(p);
+  y.noalias() += Eigen::Map<const Mat6>(I) * Eigen::Map<const Vec6>(x);
+}
+
 }  // namespace scalar
 
 using scalar::shiftLinearToParent;
@@ -151,9 +161,11 @@ using scalar::shiftToParent;
 #include "core/algorithms/aba_kernels_simd128.hpp"
 namespace anthrodyn::kernels {
 using simd128::articulatedInertia;
+using simd128::inertiaApply;
 using simd128::projectInertia;
 #else
 using scalar::articulatedInertia;
+using scalar::inertiaApply;
 using scalar::projectInertia;
 #endif
 

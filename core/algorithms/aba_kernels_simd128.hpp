@@ -1,4 +1,4 @@
-// WebAssembly SIMD (128-bit, f64x2) versions of the 6 x N pass-2 kernels of aba_kernels.hpp, for
+// WebAssembly SIMD (128-bit, f64x2) versions of the 6 x N kernels of aba_kernels.hpp, for
 // builds with -msimd128 (issue 17): Eigen 3.4.0 has no wasm SIMD packets, so without these
 // the wasm build computes every 6 x N product one double at a time. Same signatures and
 // storage as the scalar versions (column-major raw arrays); aba_kernels.hpp picks these when
@@ -108,6 +108,13 @@ EIGEN_ALWAYS_INLINE void articulatedInertia(const double* IA, const double* pA, 
   Col6 Wu = scaled(W[0], u[0]);  // W u
   for (int k = 1; k < N; ++k) Wu = axpy(Wu, W[k], u[k]);
   store6(pa, (load6(pA) + Iac) + Wu);
+}
+
+/// out = p + I x (kernels::scalar::inertiaApply): the columns of I scaled by x, summed onto p.
+EIGEN_ALWAYS_INLINE void inertiaApply(const double* I, const double* x, const double* p, double* out) {
+  Col6 y = load6(p);
+  for (int j = 0; j < 6; ++j) y = axpy(y, load6(I + 6 * j), x[j]);
+  store6(out, y);
 }
 
 }  // namespace anthrodyn::kernels::simd128

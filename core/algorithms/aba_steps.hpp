@@ -281,9 +281,9 @@ EIGEN_ALWAYS_INLINE void ballForwardStep(ArticulatedBody& B, double* qdd) {
 /// hybrid dynamics): its whole articulated inertia rides on the parent, IA_p += X^T IA X,
 /// pA_p += X^T (pA + IA c).
 EIGEN_ALWAYS_INLINE void rigidToParent(const ArticulatedBody& B, ArticulatedBody& P) {
-  Force pa = B.pA;
-  pa.noalias() += B.IA * B.c;
-  kernels::shiftToParent(B.IA.data(), pa.data(), B.d, P.IA.data(), P.pA.data());
+  alignas(16) double pa[6];
+  kernels::inertiaApply(B.IA.data(), B.c.data(), B.pA.data(), pa);
+  kernels::shiftToParent(B.IA.data(), pa, B.d, P.IA.data(), P.pA.data());
 }
 
 /// Pass 2 for a free root (S = 1 in its own frame): U = D = IA, u = tau - pA; keeps the

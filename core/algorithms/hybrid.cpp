@@ -108,8 +108,8 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
       for (int k = 0; k < B.n; ++k) ws.tau[k0 + B.col[k]] = tau[k0 + B.col[k]];
       for (int k = B.n; k < nvi; ++k) ws.qdd[k0 + B.col[k]] = qdd_des[k0 + B.col[k]];
       if (B.n < nvi) {
-        Force f = B.pA;
-        f.noalias() += B.IA * B.a;  // f_i = IA_i a_i + pA_i
+        Force f;
+        kernels::inertiaApply(B.IA.data(), B.a.data(), B.pA.data(), f.data());  // f_i = IA_i a_i + pA_i
         for (int k = B.n; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
       }
     }

@@ -136,13 +136,31 @@ void checkArticulated() {
   wp.report();
 }
 
+/// inertiaApply: p + I x with I symmetric positive definite (a body's IA), error relative to
+/// max (|p| + |I| |x|).
+void checkInertiaApply() {
+  Worst w{"inertiaApply"};
+  for (int t = 0; t < kTrials; ++t) {
+    const Mat6 I = randomSpd();
+    double x[6], p[6], y0[6], y1[6];
+    for (int k = 0; k < 6; ++k) x[k] = U(rng), p[k] = 10.0 * U(rng);
+    K::scalar::inertiaApply(I.data(), x, p, y0);
+    K::simd128::inertiaApply(I.data(), x, p, y1);
+    const double scale =
+        (Eigen::Map<const Vec6>(p).cwiseAbs() + I.cwiseAbs() * Eigen::Map<const Vec6>(x).cwiseAbs()).maxCoeff();
+    w.add(relErr(y1, y0, 6, scale));
+  }
+  w.report();
+}
+
 }  // namespace
 
 int main() {
   // The names the recursions call are the SIMD ones in this build.
   const bool dispatched = &K::projectInertia<2, true> == &K::simd128::projectInertia<2, true> &&
-                          &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3>;
-  std::printf("kernels::projectInertia, articulatedInertia are the simd128 ones: %s\n",
+                          &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3> &&
+                          &K::inertiaApply == &K::simd128::inertiaApply;
+  std::printf("kernels::projectInertia, articulatedInertia, inertiaApply are the simd128 ones: %s\n",
               dispatched ? "yes" : "NO");
   if (!dispatched) ++failures;
   checkProjection<1, true>();
@@ -160,6 +178,7 @@ int main() {
   checkArticulated<4>();
   checkArticulated<5>();
   checkArticulated<6>();
+  checkInertiaApply();
   std::printf("%s\n", failures == 0 ? "kernels_check: all kernels agree with the scalar path to 1e-13"
                                     : "kernels_check: FAILED");
   return failures == 0 ? 0 : 1;
