@@ -3,9 +3,75 @@
 // (forwardDynamics) or from body states (assembleMaximal, the maximal-coordinate path).
 #include "core/lagrange/lagrange.hpp"
 
+#include "core/algorithms/kinematics.hpp"
+
 namespace anthrodyn {
 
-// Needs data_.Xup, X0, S, vJ, c (= c_J + v x vJ) and v of body i (and of its parent).
+// Kinematics of body i at (q, v) (RBDA Table 5.1, first loop): Xup, v_i = Xup v_p + vJ,
+// c_i = c_J + v_i x vJ, the gravity offset g_i, X0 when extra rows need it, and the bases of
+// universal and Euler joints at S(q) (S itself only for joints without rotation axes). Parent first.
+void LagrangeDynamics::bodyKinematics(const Model& model, int i, const VecX& q, const VecX& v) {
+  const Joint& J = model.joints[i];
+  const int p = parent_[i];
+  const double* qi = q.data() + model.idx_q[i];
+  const double* qdi = v.data() + model.idx_v[i];
+  Transform& Xup = data_.Xup[i];
+  Motion& vi = data_.v[i];
+  Motion& ci = data_.c[i];
+  const int n = J.rotationAxes();
+  if (n > 0) {
+    // Revolute, universal, Euler: M = the joint frame's axes in parent coordinates, turned by
+    // the joint's rotations into the child's (Joint::rotateAxes, which also gives s_k = axis k
+    // in parent coordinates). Xj has no translation, so Xup = (M^T, r_tree); in child
+    // coordinates S_k = [E s_k; 0], and the last axis is a_{n-1} itself (R(a, q)^T a = a).
+    const Transform& Xt = model.Xtree[i];
+    Mat3 M = Xt.E.transpose();
+    Vec3 s[3];
+    J.rotateAxes(qi, M, s, data_.joint_code[i].axis);
+    const Mat3 E = M.transpose();
+    Xup.E = E;
+    Xup.r = Xt.r;
+    Vec3 sc[3];
+    for (int k = 0; k + 1 < n; ++k) sc[k] = E * s[k];
+    sc[n - 1] = J.axes[n - 1];
+    // S itself is not stored: the S(q)-dependent bases are all the call needs of it.
+    if (n > 1) updateRotationalBases(n, sc, F_[i], Tconst_[i]);
+    // vJ = [w; 0], c_J = [sum_{k<l} qd_k qd_l s_k x s_l; 0] (Joint::motion).
+    Vec3 w = qdi[0] * sc[0], cJ = Vec3::Zero();
+    for (int k = 1; k < n; ++k) w += qdi[k] * sc[k];
+    for (int k = 0; k + 1 < n; ++k)
+      for (int l = k + 1; l < n; ++l) cJ += (qdi[k] * qdi[l]) * sc[k].cross(sc[l]);
+    if (p < 0) {  // v = vJ, c = c_J (vJ x vJ = 0)
+      vi.head<3>() = w;
+      vi.tail<3>().setZero();
+      ci.head<3>() = cJ;
+      ci.tail<3>().setZero();
+      g_[i] = E * a0_.tail<3>();
+    } else {
+      const Vec3 wp = data_.v[p].head<3>();
+      const Vec3 wi = E * wp + w;
+      const Vec3 ui = E * (data_.v[p].tail<3>() - Xt.r.cross(wp));
+      vi.head<3>() = wi;
+      vi.tail<3>() = ui;
+      ci.head<3>() = cJ + wi.cross(w);  // c_J + v x vJ
+      ci.tail<3>() = ui.cross(w);
+      g_[i] = E * g_[p];
+    }
+  } else {
+    jointKinematics(model, data_, i, q, v.data());  // Xj, Xup, S, vJ, c_J into c
+    if (p < 0) {
+      vi = data_.vJ[i];
+      g_[i] = Xup.E * a0_.tail<3>();
+    } else {
+      vi = Xup.apply(data_.v[p]) + data_.vJ[i];
+      g_[i] = Xup.E * g_[p];
+    }
+    ci += crossMotion(vi, data_.vJ[i]);
+  }
+  if (l_ > 0) data_.X0[i] = p < 0 ? Xup : Xup * data_.X0[p];
+}
+
+// Needs data_.Xup, c (= c_J + v x vJ), v and g_ of body i and the bases F_i, T_i at S(q).
 void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, const ExternalForces* fext) {
   const Joint& J = model.joints[i];
   const int p = parent_[i];
@@ -14,22 +80,20 @@ void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, 
   MatS& C = C_[i];
   const int nP = nP_[i];
   const bool qdep = J.type == JointType::Universal || J.type == JointType::Euler;
-  if (qdep) updateRotationalBases(J, data_.S[i], F_[i], Tconst_[i]);
   if (basis_dirty_ || (qdep && nP > 0)) {  // C = [T, F columns of the prescribed DOFs]
     const int m = nT_[i] + nP;
     C.resize(6, m);
     C.leftCols(nT_[i]) = Tconst_[i];
     for (int k = 0, col = nT_[i]; k < nvi; ++k)
       if (prescribed_[iv + k]) C.col(col++) = F_[i].col(k);
-    r_[i].resize(m);
   } else if (qdep && nvi == 2) {
     C.col(3).head<3>() = Tconst_[i].col(3).head<3>();  // C = T: the universal joint's S(q)-dependent row
   }
   const int m = static_cast<int>(C.cols());
   // Rows C^T (a_i - Xup a_p) = C^T c_i (+ prescribed accelerations); a_p of the world = a0.
   Motion crhs = data_.c[i];
-  if (p < 0) crhs += data_.Xup[i].apply(gravityOffset(model));
-  VecS& r = r_[i];
+  if (p < 0) crhs.tail<3>() += g_[i];  // Xup a0 = [0; g_i]
+  Vec6& r = r_[i];
   if (rotational_[i]) {  // C = [0 Ca; 1 0]
     r.head<3>() = crhs.tail<3>();
     for (int c = 3; c < m; ++c) r[c] = C.col(c).head<3>().dot(crhs.head<3>());
@@ -42,20 +106,28 @@ void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, 
   // Applied forces: -v x* I v + fext, and the actuation F tau on the child, -Xup^T F tau on the parent.
   const Inertia& I = model.inertia[i];
   const Motion& vi = data_.v[i];
-  fknown_[i] = -crossForce(vi, I.apply(vi));
-  if (fext) fknown_[i] += (*fext)[i];
-  if (nvi > 0) {
-    Force fa = Force::Zero();
+  Force fk = -crossForce(vi, I.apply(vi));
+  if (fext) fk += (*fext)[i];
+  Force& fa = fact_[i];
+  if (rotational_[i]) {  // F = [Fa; 0]: fa = [Fa tau; 0], Xup^T fa = [E^T Fa tau; 0]
+    Vec3 n = Vec3::Zero();
+    for (int k = 0; k < nvi; ++k) n += tau[iv + k] * F_[i].col(k).head<3>();
+    fa.head<3>() = n;
+    fa.tail<3>().setZero();
+    fk.head<3>() += n;
+    if (p >= 0 && nvi > 0) fknown_[p].head<3>().noalias() -= data_.Xup[i].E.transpose() * n;
+  } else {
+    fa.setZero();
     for (int k = 0; k < nvi; ++k) fa.noalias() += tau[iv + k] * F_[i].col(k);
-    fknown_[i] += fa;
-    if (p >= 0) fknown_[p] -= data_.Xup[i].applyTransposeForce(fa);
+    fk += fa;
+    if (p >= 0 && nvi > 0) fknown_[p] -= data_.Xup[i].applyTransposeForce(fa);
   }
+  fknown_[i] = fk;
   if (!leaf_[i]) D_[i] = I.matrix();
 }
 
 void LagrangeDynamics::assembleExtraRows(double t) {
   time_ = t;
-  const Motion& a0 = a0_;
   int row = 0;
   for (const auto& c : extra_) {
     evaluateConstraintRows(c, data_.X0, data_.v, t, rows_.data() + row);
@@ -64,8 +136,8 @@ void LagrangeDynamics::assembleExtraRows(double t) {
   // Rows act on a_g = a + X0 a0: G a = gamma  <=>  G a_g = gamma + G X0 a0.
   for (int j = 0; j < l_; ++j) {
     ConstraintRow& rw = rows_[j];
-    if (rw.bodyA >= 0) rw.gamma += rw.gA.dot(data_.X0[rw.bodyA].apply(a0));
-    if (rw.bodyB >= 0) rw.gamma += rw.gB.dot(data_.X0[rw.bodyB].apply(a0));
+    if (rw.bodyA >= 0) rw.gamma += rw.gA.tail<3>().dot(g_[rw.bodyA]);  // X0 a0 = [0; g]
+    if (rw.bodyB >= 0) rw.gamma += rw.gB.tail<3>().dot(g_[rw.bodyB]);
   }
 }
 
@@ -82,6 +154,7 @@ void LagrangeDynamics::assembleMaximal(const Model& model, const std::vector<Tra
     const int p = parent_[i];
     data_.X0[i] = X0[i];
     data_.v[i] = vb[i];
+    g_[i] = X0[i].E * a0_.tail<3>();
     // Actual relative transform (drifts off the joint model), relative twist vJ.
     data_.Xup[i] = p < 0 ? X0[i] : X0[i] * X0[p].inverse();
     data_.vJ[i] = p < 0 ? vb[i] : Motion(vb[i] - data_.Xup[i].apply(vb[p]));

@@ -9,17 +9,23 @@ namespace anthrodyn {
 // cofactor columns A^-T = [s1 x s2, s2 x s0, s0 x s1] / det A: F = the first nv, T = [0; 1]
 // and (universal) the third. Writes only these S(q)-dependent entries; the rest of F and T
 // keeps the constant values of jointForceBases.
-void updateRotationalBases(const Joint& J, const MatS& S, MatS& F, MatS& T) {
-  const Vec3 s0 = S.col(0).head<3>(), s1 = S.col(1).head<3>();
+void updateRotationalBases(int nv, const Vec3* s, MatS& F, MatS& T) {
+  const Vec3& s0 = s[0];
+  const Vec3& s1 = s[1];
   const Vec3 n01 = s0.cross(s1);
-  const Vec3 s2 = J.nv == 3 ? Vec3(S.col(2).head<3>()) : n01;
+  const Vec3 s2 = nv == 3 ? s[2] : n01;
   const double inv_det = 1.0 / s2.dot(n01);  // det A = s2 . (s0 x s1); inf in gimbal lock
   F.block<3, 1>(0, 0) = inv_det * s1.cross(s2);
   F.block<3, 1>(0, 1) = inv_det * s2.cross(s0);
-  if (J.nv == 3)
+  if (nv == 3)
     F.block<3, 1>(0, 2) = inv_det * n01;
   else
     T.block<3, 1>(0, 3) = inv_det * n01;
+}
+
+void updateRotationalBases(const Joint& J, const MatS& S, MatS& F, MatS& T) {
+  const Vec3 s[3] = {S.col(0).head<3>(), S.col(1).head<3>(), J.nv == 3 ? Vec3(S.col(2).head<3>()) : Vec3::Zero()};
+  updateRotationalBases(J.nv, s, F, T);
 }
 
 void jointForceBases(const Joint& J, const MatS& S, MatS& F, MatS& T) {

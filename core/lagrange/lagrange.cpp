@@ -15,6 +15,7 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
     : N_(model.nbodies()),
       nv_(model.nv),
       data_(model),
+      g_(model.nbodies(), Vec3::Zero()),
       parent_(model.parent),
       Tconst_(N_),
       F_(N_),
@@ -22,10 +23,11 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       nT_(N_, 0),
       nP_(N_, 0),
       dof_body_(model.dof_body),
-      r_(N_),
+      r_(N_, Vec6::Zero()),
       perr_(N_),
       verr_(N_),
       fknown_(N_, Force::Zero()),
+      fact_(N_, Force::Zero()),
       D_(N_, Mat6::Zero()),
       Dinv_(N_, Mat6::Zero()),
       Ainv_(N_, Mat3::Zero()),
@@ -60,7 +62,6 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
     jointForceBases(J, S, F_[i], Tconst_[i]);
     nT_[i] = 6 - J.nv;
     C_[i].setZero(6, nT_[i]);
-    r_[i].setZero(nT_[i]);
     perr_[i].setZero(nT_[i]);
     verr_[i].setZero(nT_[i]);
     rotational_[i] = J.type != JointType::Prismatic && J.type != JointType::Free;
@@ -185,7 +186,7 @@ const VecX& LagrangeDynamics::forwardDynamics(const Model& model, const VecX& q,
   baumgarte_tree_ = false;
   // Forward pass: kinematics (RBDA Table 5.1 first loop) and the rows of every joint.
   for (int i = 0; i < N_; ++i) {
-    bodyVelocityStep(model, data_, i, q, v);
+    bodyKinematics(model, i, q, v);
     assembleBody(model, i, tau, fext);
   }
   basis_dirty_ = false;

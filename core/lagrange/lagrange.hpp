@@ -51,6 +51,8 @@ void jointForceBases(const Joint& J, const MatS& S, MatS& F, MatS& T);
 /// The S(q)-dependent entries of the bases of a universal or Euler joint (F's angular rows,
 /// and for a universal joint T's rotational column), the rest as jointForceBases left them.
 void updateRotationalBases(const Joint& J, const MatS& S, MatS& F, MatS& T);
+/// The same from the angular parts s[0..nv) of S's columns (nv = 2 or 3).
+void updateRotationalBases(int nv, const Vec3* s, MatS& F, MatS& T);
 
 /// Coefficients of the Baumgarte stabilisation (Baumgarte 1972) used for extra constraint
 /// rows and (in maximal coordinates) for joint rows:  phidd + 2 alpha phid + beta^2 phi = 0.
@@ -135,6 +137,7 @@ class LagrangeDynamics {
  private:
   void checkModel(const Model& model) const;
   void resizeExtra();
+  void bodyKinematics(const Model& model, int i, const VecX& q, const VecX& v);
   void assembleBody(const Model& model, int i, const VecX& tau, const ExternalForces* fext);
   void assembleExtraRows(double t);
   void invertLeafPivots(const Model& model);
@@ -151,8 +154,10 @@ class LagrangeDynamics {
   /// leave it dangling.
   Motion a0_ = Motion::Zero();
 
-  // ---- kinematics of the current call (Data reused as workspace: Xj, Xup, X0, S, vJ, c, v)
+  // ---- kinematics of the current call (Data reused as workspace: Xup, S, c, v; X0 only with
+  // extra constraints or in the maximal path; Xj, vJ only for joints without rotation axes)
   Data data_;
+  std::vector<Vec3> g_;      ///< nbodies: linear part of the gravity offset X0_i a0 = [0; g_i] (body coordinates)
   std::vector<int> parent_;  ///< nbodies
   // ---- per body: bases and rows (assembleBody) -------------------------------------------
   std::vector<MatS> Tconst_;  ///< nbodies: constant T of revolute/prismatic/spherical/fixed joints
@@ -162,10 +167,11 @@ class LagrangeDynamics {
   std::vector<int> nP_;       ///< nbodies: number of prescribed DOFs of the joint
   std::vector<int> dof_body_; ///< nv: body whose joint owns the DOF
   bool basis_dirty_ = true;   ///< prescriptions changed: rebuild every C_i at the next assembly
-  std::vector<VecS> r_;       ///< nbodies: m_i right-hand side (no stabilisation)
+  std::vector<Vec6> r_;       ///< nbodies: m_i right-hand side (no stabilisation; entries beyond m_i unused)
   std::vector<VecS> perr_;    ///< nbodies: m_i position error of the rows (maximal path; 0 for prescribed rows)
   std::vector<VecS> verr_;    ///< nbodies: m_i velocity error of the rows (maximal path)
   std::vector<Force> fknown_; ///< nbodies: applied forces (fext, actuation, -v x* I v)
+  std::vector<Force> fact_;   ///< nbodies: actuation F tau of the joint (child coordinates)
   // ---- Baraff factorisation (factor) --------------------------------------------------------
   std::vector<Mat6> D_;     ///< nbodies: body pivot block M_i + sum K Nc^-1 K^T (non-leaves)
   std::vector<Mat6> Dinv_;  ///< nbodies: D_i^-1 (block inverse; leaves: once, in the constructor)

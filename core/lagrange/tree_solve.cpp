@@ -99,18 +99,18 @@ const std::vector<Motion>& LagrangeDynamics::solveAccelerations() {
   const double al = baumgarte_.alpha, be2 = baumgarte_.beta * baumgarte_.beta;
   for (int i = 0; i < N_; ++i) {
     xb_.segment<6>(6 * i) = fknown_[i];
-    const int m = static_cast<int>(C_[i].cols());
-    auto zc = xc_.segment(6 * i, m);
-    zc = r_[i];
-    if (baumgarte_tree_) zc -= 2.0 * al * verr_[i] + be2 * perr_[i];
+    xc_.segment<6>(6 * i) = r_[i];  // the first m_i entries are the joint's rows
+    if (baumgarte_tree_) {
+      const int m = static_cast<int>(C_[i].cols());
+      xc_.segment(6 * i, m) -= 2.0 * al * verr_[i] + be2 * perr_[i];
+    }
   }
   treeSolve(xb_, xc_);
   for (int j = 0; j < l_; ++j) r_extra_[j] = rows_[j].gamma - 2.0 * al * rows_[j].phidot - be2 * rows_[j].phi;
   faureSolve(r_extra_);
-  const Motion& a0 = a0_;
-  for (int i = 0; i < N_; ++i) {  // a_i = a_g,i - X0_i a0, X0 a0 = [0; E a0_lin] (a0 has no angular part)
+  for (int i = 0; i < N_; ++i) {  // a_i = a_g,i - X0_i a0, X0 a0 = [0; g_i] (a0 has no angular part)
     abody_[i] = xb_.segment<6>(6 * i);
-    abody_[i].tail<3>().noalias() -= data_.X0[i].E * a0.tail<3>();
+    abody_[i].tail<3>() -= g_[i];
   }
   lambda_extra_ = -mu_;
   return abody_;
@@ -131,19 +131,15 @@ const std::vector<Motion>& LagrangeDynamics::solveProjection(bool velocity_level
 
 namespace {
 
-// Outputs of joint i with nv_i = NV known at compile time: f = -C x_c + F tau (lambda = -x_c),
-// qdd = F^T (a_i - Xup a_p - c_i) (the joint's own coordinates of the relative
-// acceleration) and S^T f.
+// Generic joint i (prismatic, free, spherical, fixed) with nv_i = NV known at compile time:
+// f = C lambda + F tau and qdd = F^T (a_i - Xup a_p - c_i), the joint's own coordinates of the
+// relative acceleration (F^T S = 1, F^T T = 0).
 template <int NV>
-void jointOutputs(const MatS& Fs, const MatS& Ss, const Force& fc, const Motion& arel, const double* tau,
-                  double* qdd, double* jtau, Force& f) {
+void jointOutputs(const MatS& Fs, const Force& fa, const Force& fc, const Motion& arel, double* qdd, Force& f) {
   using MatF = Eigen::Matrix<double, 6, NV>;
-  using VecN = Eigen::Matrix<double, NV, 1>;
-  const Eigen::Map<const MatF> F(Fs.data()), S(Ss.data());
-  f = fc;
-  f.noalias() += F * Eigen::Map<const VecN>(tau);
-  Eigen::Map<VecN>(qdd).noalias() = F.transpose() * arel;
-  Eigen::Map<VecN>(jtau).noalias() = S.transpose() * f;
+  const Eigen::Map<const MatF> F(Fs.data());
+  f = fc + fa;
+  Eigen::Map<Eigen::Matrix<double, NV, 1>>(qdd).noalias() = F.transpose() * arel;
 }
 
 template <int M>
@@ -153,28 +149,44 @@ Force constraintForce(const MatS& Cs, const double* xc) {
 
 }  // namespace
 
+// Outputs per joint: f = C lambda + F tau (lambda = -x_c), qdd = F^T (a_i - Xup a_p - c_i),
+// and S^T f = tau + S^T C lambda = tau plus the multipliers of the prescribed rows, exactly
+// (S^T T = 0 and S^T F = 1: the prescribed columns of C are columns of F).
 void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau) {
-  const Motion a0 = gravityOffset(model);
   for (int i = 0; i < N_; ++i) {
     const int p = parent_[i], iv = model.idx_v[i];
     const double* xc = xc_.data() + 6 * i;
-    const int m = static_cast<int>(C_[i].cols());
+    const MatS& C = C_[i];
+    const int m = static_cast<int>(C.cols()), nT = nT_[i];
+    const int nvi = model.joints[i].nv;
+    for (int k = 0, row = nT; k < nvi; ++k) {
+      jtau_[iv + k] = tau[iv + k];
+      if (nP_[i] > 0 && prescribed_[iv + k]) jtau_[iv + k] -= xc[row++];
+    }
+    const Motion& ai = xb_.segment<6>(6 * i);
+    if (rotational_[i]) {  // C = [0 Ca; 1 0], F = [Fa; 0]: only angular parts of the accelerations
+      Vec3 n = fact_[i].head<3>();
+      for (int c = 3; c < m; ++c) n -= xc[c] * C.col(c).head<3>();
+      fjoint_[i].head<3>() = n;
+      fjoint_[i].tail<3>() = -Eigen::Map<const Vec3>(xc);
+      if (nvi == 0) continue;
+      Vec3 arel = ai.head<3>() - data_.c[i].head<3>();  // a_p of the world: a0 = [0; .]
+      if (p >= 0) arel.noalias() -= data_.Xup[i].E * xb_.segment<3>(6 * p);
+      for (int k = 0; k < nvi; ++k) qdd_[iv + k] = F_[i].col(k).head<3>().dot(arel);
+      continue;
+    }
     const Force fc = m == 0 ? Force::Zero().eval()  // C lambda
                             : withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) {
-                                return constraintForce<decltype(M)::value>(C_[i], xc);
+                                return constraintForce<decltype(M)::value>(C, xc);
                               });
-    const int nvi = model.joints[i].nv;
     if (nvi == 0) {
       fjoint_[i] = fc;
       continue;
     }
-    const Motion arel = xb_.segment<6>(6 * i) - data_.Xup[i].apply(p < 0 ? a0 : Motion(xb_.segment<6>(6 * p))) -
+    const Motion arel = ai - (p < 0 ? spatial(Vec3::Zero(), g_[i]) : data_.Xup[i].apply(xb_.segment<6>(6 * p))) -
                         data_.c[i];
-    const double* ti = tau.data() + iv;
-    double* qi = qdd_.data() + iv;
-    double* ji = jtau_.data() + iv;
     withJointSize<1, 2, 3, 6>(nvi, [&](auto NV) {
-      jointOutputs<decltype(NV)::value>(F_[i], data_.S[i], fc, arel, ti, qi, ji, fjoint_[i]);
+      jointOutputs<decltype(NV)::value>(F_[i], fact_[i], fc, arel, qdd_.data() + iv, fjoint_[i]);
     });
   }
 }
