@@ -33,47 +33,10 @@ void invertPivot(const Mat6& D, Mat3& Ainv, Mat3& W, Mat3& Sl, Mat6& Dinv) {
   Dinv.bottomRightCorner<3, 3>() = Sli;
 }
 
-// Joint pivot of a rotational joint: C = [0 Ca; 1 0] (linear directions first, then ma
-// rotational columns Ca, 3 x ma). Baraff's Nc = C^T D^-1 C has the linear block
-// (D^-1)_ll = Sl^-1, whose Schur complement in Nc is sigma = Ca^T A^-1 Ca, so
-//     Nc^-1 = [Sl + W^T Ca sigma^-1 Ca^T W    W^T Ca sigma^-1]
-//             [sigma^-1 Ca^T W                sigma^-1       ]
-// and the parent's update C Nc^-1 C^T (before Xup^T . Xup) = [Pi  Pi W; W^T Pi  (Nc^-1)_ll]
-// with Pi = Ca sigma^-1 Ca^T. Euler and spherical joints (ma = 0): Nc^-1 = Sl.
-template <int ma>
-void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const MatS& C, Mat6& Ninv, Mat6& P) {
-  Mat3 Nll = Sl;
-  if constexpr (ma == 0) {
-    P.topRows<3>().setZero();
-    P.bottomLeftCorner<3, 3>().setZero();
-  } else {
-    using M3a = Eigen::Matrix<double, 3, ma>;
-    using Ma3 = Eigen::Matrix<double, ma, 3>;
-    using Maa = Eigen::Matrix<double, ma, ma>;
-    const M3a Ca = C.template block<3, ma>(0, 3);
-    const M3a AiCa = Ainv * Ca;
-    const Maa sigma = Ca.transpose() * AiCa;
-    const Maa sinv = sigma.inverse();  // ma <= 3: closed form
-    const Ma3 CW = Ca.transpose() * W;
-    const Ma3 Nrl = sinv * CW;  // (Nc^-1)_rl = sigma^-1 Ca^T W
-    Nll.noalias() += CW.transpose() * Nrl;
-    Ninv.template block<ma, 3>(3, 0) = Nrl;
-    Ninv.template block<3, ma>(0, 3) = Nrl.transpose();
-    Ninv.template block<ma, ma>(3, 3) = sinv;
-    const Mat3 Pi = Ca * sinv * Ca.transpose();
-    const Mat3 PiW = Ca * Nrl;  // Pi W
-    P.topLeftCorner<3, 3>() = Pi;
-    P.topRightCorner<3, 3>() = PiW;
-    P.bottomLeftCorner<3, 3>() = PiW.transpose();
-  }
-  Ninv.topLeftCorner<3, 3>() = Nll;
-  P.bottomRightCorner<3, 3>() = Nll;
-}
-
-// Parent update of an Euler or spherical joint (C = [0; 1], ma = 0): K = Xup^T C = [rx E^T; E^T]
-// (Xup = (E, r)), so K Nc^-1 K^T = [rx L rx^T, rx L; L rx^T, L] with L = E^T Nc^-1 E.
-void addLinearJointToParent(const Transform& X, const Mat3& Ninv, Mat6& Dp) {
-  const Mat3 L = X.E.transpose() * (Ninv * X.E);
+// Parent update of the linear rows of a rotational joint, K = Xup^T [0; 1] = [rx E^T; E^T]
+// (Xup = (E, r)): K Sl K^T = [rx L rx^T, rx L; L rx^T, L] with L = E^T Sl E.
+void addLinearJointToParent(const Transform& X, const Mat3& Sl, Mat6& Dp) {
+  const Mat3 L = X.E.transpose() * (Sl * X.E);
   Mat3 G;  // rx L: column j = r x L_j
   for (int j = 0; j < 3; ++j) G.col(j) = X.r.cross(L.col(j));
   Dp.bottomRightCorner<3, 3>() += L;
@@ -83,6 +46,49 @@ void addLinearJointToParent(const Transform& X, const Mat3& Ninv, Mat6& Dp) {
     const Vec3 c = X.r.cross(Vec3(G.row(j).transpose()));
     Dp.block<3, 1>(0, j) += c;
   }
+}
+
+// Joint pivot of a rotational joint: C = [0 Ca; 1 0] (linear directions first, then ma
+// rotational columns Ca, 3 x ma). Baraff's Nc = C^T D^-1 C has the linear block
+// (D^-1)_ll = Sl^-1, whose Schur complement in Nc is sigma = Ca^T A^-1 Ca, so
+//     Nc^-1 = [Sl + W^T Ca sigma^-1 Ca^T W    W^T Ca sigma^-1]
+//             [sigma^-1 Ca^T W                sigma^-1       ]
+// Eliminating the joint adds Xup^T C Nc^-1 C^T Xup to the parent's D_p, and
+//     C Nc^-1 C^T = blockdiag(0, Sl) + U sigma^-1 U^T,   U = [Ca; W^T Ca]  (6 x ma),
+// so the update is the linear rows' (addLinearJointToParent) plus the rank-ma term
+// K sigma^-1 K^T with K = Xup^T U: ma force transforms, no 6 x 6 congruence.
+// Euler and spherical joints (ma = 0): Nc^-1 = Sl. X, Dp: null for a root.
+template <int ma>
+void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const MatS& C, const Transform* X,
+                          Mat6& Ninv, Mat6* Dp) {
+  Ninv.topLeftCorner<3, 3>() = Sl;
+  if constexpr (ma > 0) {
+    using M3a = Eigen::Matrix<double, 3, ma>;
+    using Ma3 = Eigen::Matrix<double, ma, 3>;
+    using Maa = Eigen::Matrix<double, ma, ma>;
+    const M3a Ca = C.template block<3, ma>(0, 3);
+    const M3a AiCa = Ainv * Ca;
+    const Maa sigma = Ca.transpose() * AiCa;
+    const Maa sinv = sigma.inverse();  // ma <= 3: closed form
+    const Ma3 CW = Ca.transpose() * W;
+    const Ma3 Nrl = sinv * CW;  // (Nc^-1)_rl = sigma^-1 Ca^T W
+    Ninv.template topLeftCorner<3, 3>().noalias() += CW.transpose() * Nrl;
+    Ninv.template block<ma, 3>(3, 0) = Nrl;
+    Ninv.template block<3, ma>(0, 3) = Nrl.transpose();
+    Ninv.template block<ma, ma>(3, 3) = sinv;
+    if (!Dp) return;
+    // K = Xup^T U, column k: f = E^T (W^T Ca)_k, n = E^T Ca_k + r x f.
+    Eigen::Matrix<double, 6, ma> K;
+    const Mat3 Et = X->E.transpose();
+    for (int k = 0; k < ma; ++k) {
+      const Vec3 f = Et * CW.row(k).transpose();
+      K.col(k).template head<3>() = Et * Ca.col(k) + X->r.cross(f);
+      K.col(k).template tail<3>() = f;
+    }
+    const Eigen::Matrix<double, 6, ma> G = K * sinv;
+    Dp->noalias() += G * K.transpose();
+  }
+  if (Dp) addLinearJointToParent(*X, Sl, *Dp);
 }
 
 // Any other joint (prismatic, free with prescribed DOFs): Nc = C^T D^-1 C by products,
@@ -124,21 +130,19 @@ void LagrangeDynamics::factor() {
     const MatS& C = C_[i];
     const int m = static_cast<int>(C.cols());
     if (m == 0) continue;
-    Mat6 P;  // C Nc^-1 C^T: eliminating joint i adds Xup^T P Xup = K Nc^-1 K^T to D_p
     Mat6& Ninv = Ninv_[i];
+    const int p = parent_[i];
     if (rotational_[i]) {
+      const Transform* X = p >= 0 ? &data_.Xup[i] : nullptr;
+      Mat6* Dp = p >= 0 ? &D_[p] : nullptr;
       withJointSize<0, 1, 2, 3>(m - 3, [&](auto MA) {  // ma rotational rows after the three linear ones
-        rotationalJointPivot<decltype(MA)::value>(Ainv_[i], W_[i], Sl_[i], C, Ninv, P);
+        rotationalJointPivot<decltype(MA)::value>(Ainv_[i], W_[i], Sl_[i], C, X, Ninv, Dp);
       });
     } else {
+      Mat6 P;  // C Nc^-1 C^T: eliminating joint i adds Xup^T P Xup = K Nc^-1 K^T to D_p
       genericJointPivot(Dinv_[i], C, Ninv, P);
+      if (p >= 0) addTransformedInertiaToParent(data_.Xup[i], P, D_[p]);
     }
-    const int p = parent_[i];
-    if (p < 0) continue;
-    if (rotational_[i] && m == 3)
-      addLinearJointToParent(data_.Xup[i], Sl_[i], D_[p]);  // P = blockdiag(0, Sl)
-    else
-      addTransformedInertiaToParent(data_.Xup[i], P, D_[p]);
   }
   // Faure: Y = H^-1 [G^T; 0] column by column (l tree solves) and the Schur complement G Y.
   if (l_ == 0) return;
