@@ -15,21 +15,47 @@ namespace {
 // products inside them (its function-growth limits) and the solve costs ~2500 more
 // instructions per human (callgrind, 16-body human: 42.7k per forwardDynamics call out of
 // line, 45.2k inlined).
-template <int M>
+template <int M, bool Rotational>
 struct JointStep {
   using MatC = Eigen::Matrix<double, 6, M>;
   using MatN = Eigen::Matrix<double, M, M>;
   using VecM = Eigen::Matrix<double, M, 1>;
+  static constexpr int ma = M - 3;
+
+  // C^T x and C y; a rotational joint's C = [0 Ca; 1 0] (factor.cpp) needs only Ca (3 x ma).
+  static EIGEN_ALWAYS_INLINE VecM ct(const Eigen::Map<const MatC>& C, const Vec6& x) {
+    if constexpr (Rotational) {
+      VecM y;
+      y.template head<3>() = x.tail<3>();
+      if constexpr (ma > 0) y.template tail<ma>().noalias() = C.template block<3, ma>(0, 3).transpose() * x.head<3>();
+      return y;
+    } else {
+      return C.transpose() * x;
+    }
+  }
+  static EIGEN_ALWAYS_INLINE Vec6 c(const Eigen::Map<const MatC>& C, const VecM& y) {
+    if constexpr (Rotational) {
+      Vec6 f;
+      if constexpr (ma > 0)
+        f.head<3>().noalias() = C.template block<3, ma>(0, 3) * y.template tail<ma>();
+      else
+        f.head<3>().setZero();
+      f.tail<3>() = y.template head<3>();
+      return f;
+    } else {
+      return C * y;
+    }
+  }
 
   // Children first: z_c -= C^T w (w = D^-1 z_b), t = Nc^-1 z_c -> zc, z_p -= Xup^T C t.
   EIGEN_DONT_INLINE static void up(const MatS& Cs, const Mat6& Ns, const Transform& Xup, const Vec6& w, double* zc, double* zp) {
     const Eigen::Map<const MatC> C(Cs.data());
     const Eigen::Map<const MatN, 0, Eigen::OuterStride<6>> Ninv(Ns.data());
     Eigen::Map<VecM> z(zc);
-    z.noalias() -= C.transpose() * w;
+    z -= ct(C, w);
     const VecM t = Ninv * z;
     z = t;
-    if (zp) Eigen::Map<Vec6>(zp) -= Xup.applyTransposeForce(C * t);
+    if (zp) Eigen::Map<Vec6>(zp) -= Xup.applyTransposeForce(c(C, t));
   }
   // Parents first: x_c = -t - Nc^-1 C^T (Xup x_p) -> zc, x_b = w - D^-1 C x_c.
   EIGEN_DONT_INLINE static void down(const MatS& Cs, const Mat6& Ns, const Mat6& Dinv, const Transform& Xup, const double* xp,
@@ -40,11 +66,11 @@ struct JointStep {
     VecM y = -z;
     if (xp) {
       const Motion u = Xup.apply(Eigen::Map<const Vec6>(xp));
-      const VecM cu = C.transpose() * u;
+      const VecM cu = ct(C, u);
       y.noalias() -= Ninv * cu;
     }
     z = y;
-    const Force Cy = C * y;
+    const Force Cy = c(C, y);
     Eigen::Map<Vec6>(xb).noalias() -= Dinv * Cy;
   }
 };
@@ -63,8 +89,10 @@ void LagrangeDynamics::treeSolve(Eigen::Ref<VecX> xb, Eigen::Ref<VecX> xc) const
     double* zp = p >= 0 ? xb.data() + 6 * p : nullptr;
     const Transform& X = data_.Xup[i];
     const int m = static_cast<int>(C_[i].cols());
-    if (m > 0)
-      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value>::up(C_[i], Ninv_[i], X, w, zc, zp); });
+    if (rotational_[i])  // m >= 3
+      withJointSize<3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, true>::up(C_[i], Ninv_[i], X, w, zc, zp); });
+    else if (m > 0)
+      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, false>::up(C_[i], Ninv_[i], X, w, zc, zp); });
   }
   for (int i = 0; i < N_; ++i) {
     const int p = parent_[i];
@@ -73,9 +101,13 @@ void LagrangeDynamics::treeSolve(Eigen::Ref<VecX> xb, Eigen::Ref<VecX> xc) const
     const double* xp = p >= 0 ? xb.data() + 6 * p : nullptr;
     const Transform& X = data_.Xup[i];
     const int m = static_cast<int>(C_[i].cols());
-    if (m > 0)  // (no rows: x_b = w)
+    if (rotational_[i])
+      withJointSize<3, 4, 5, 6>(m, [&](auto M) {
+        JointStep<decltype(M)::value, true>::down(C_[i], Ninv_[i], Dinv_[i], X, xp, zc, xi);
+      });
+    else if (m > 0)  // (no rows: x_b = w)
       withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) {
-        JointStep<decltype(M)::value>::down(C_[i], Ninv_[i], Dinv_[i], X, xp, zc, xi);
+        JointStep<decltype(M)::value, false>::down(C_[i], Ninv_[i], Dinv_[i], X, xp, zc, xi);
       });
   }
 }
