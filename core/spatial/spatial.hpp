@@ -180,12 +180,16 @@ struct Inertia {
   }
   Mat6 matrix() const {
     Mat6 I;
+    matrix(I);
+    return I;
+  }
+  /// The 6x6 matrix written into I (in place: no temporary to copy).
+  void matrix(Mat6& I) const {
     const Mat3 hx = skew(h);
     I.topLeftCorner<3, 3>() = Ibar;
     I.topRightCorner<3, 3>() = hx;
     I.bottomLeftCorner<3, 3>() = -hx;
     I.bottomRightCorner<3, 3>() = m * Mat3::Identity();
-    return I;
   }
   /// The same body's inertia expressed in frame A, given X = B_X_A with this inertia in B:
   /// I_A = X^T I_B X (RBDA eq. 2.66).
