@@ -123,7 +123,7 @@ void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, 
     if (p >= 0 && nvi > 0) fknown_[p] -= data_.Xup[i].applyTransposeForce(fa);
   }
   fknown_[i] = fk;
-  if (!leaf_[i]) D_[i] = I.matrix();
+  if (!leaf_[i]) I.matrix(D_[i]);  // D_i = M_i, plus the children's updates in factor()
 }
 
 void LagrangeDynamics::assembleExtraRows(double t) {
