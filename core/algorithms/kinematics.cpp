@@ -3,6 +3,47 @@
 namespace anthrodyn {
 
 void jointKinematics(const Model& model, Data& data, int i, const VecX& q, const double* v) {
+  const ArticulatedJointCode& code = data.joint_code[i];
+  if (code.rotational) {
+    // Revolute, universal, Euler: the rotation chain gives Xup's E and S at once
+    // (detail::rotationalJointAxes); Joint::calc's general path costs ~2x as much.
+    const Joint& J = model.joints[i];
+    const Transform& Xt = model.Xtree[i];
+    const int n = J.nv;
+    Mat3 E;
+    Vec3 sc[3];
+    detail::rotationalJointAxes(J, Xt, code, q.data() + model.idx_q[i], E, sc);
+    Transform& Xup = data.Xup[i];
+    Transform& Xj = data.Xj[i];
+    Xup.E = E;
+    Xup.r = Xt.r;
+    if (code.tree_rotation)
+      Xj.E.noalias() = E * Xt.E.transpose();  // Xj.E = Xup.E Xtree.E^T
+    else
+      Xj.E = E;
+    Xj.r.setZero();
+    double* S = data.S[i].data();  // 6 x n (Data sizes it): [sc_k; 0]
+    for (int k = 0; k < n; ++k) {
+      S[6 * k] = sc[k].x();
+      S[6 * k + 1] = sc[k].y();
+      S[6 * k + 2] = sc[k].z();
+      S[6 * k + 3] = S[6 * k + 4] = S[6 * k + 5] = 0.0;
+    }
+    Motion& vJ = data.vJ[i];
+    Motion& cJ = data.c[i];
+    if (v) {
+      Vec3 w, cw;
+      detail::rotationalJointMotion(n, sc, v + model.idx_v[i], w, cw);
+      vJ.head<3>() = w;
+      cJ.head<3>() = cw;
+    } else {
+      vJ.head<3>().setZero();
+      cJ.head<3>().setZero();
+    }
+    vJ.tail<3>().setZero();
+    cJ.tail<3>().setZero();
+    return;
+  }
   // One pass over the joint's axes: Xj, S, c_J (into data.c for now) and vJ = S qd.
   model.joints[i].calc(q.data() + model.idx_q[i], v ? v + model.idx_v[i] : nullptr, data.Xj[i], data.S[i],
                        data.c[i], data.vJ[i]);

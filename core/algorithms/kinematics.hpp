@@ -5,6 +5,39 @@
 
 namespace anthrodyn {
 
+namespace detail {
+
+/// Revolute, universal and Euler joints (n = J.rotationAxes() > 0), without Joint::calc's
+/// general path: M = the joint frame's axes in parent coordinates (Xtree's E^T), turned by the
+/// joint's rotations into the child's (Joint::rotateAxes, which also gives s_k = axis k in
+/// parent coordinates). Xj has no translation, so Xup = (E, Xtree.r) with E = M^T (= Xj.E
+/// Xtree.E). Writes E and sc[k] = E s_k, the angular half of S's column k in child coordinates
+/// (RBDA sec. 4.4; the linear half is 0); the last axis is a_{n-1} itself (R(a, q)^T a = a).
+/// code: the body's Data::joint_code (cached axis codes).
+EIGEN_ALWAYS_INLINE void rotationalJointAxes(const Joint& J, const Transform& Xt, const ArticulatedJointCode& code,
+                                             const double* qi, Mat3& E, Vec3* sc) {
+  const int n = J.rotationAxes();
+  Mat3 M = Xt.E.transpose();
+  Vec3 s[3];
+  J.rotateAxes(qi, M, s, code.axis);
+  E = M.transpose();
+  for (int k = 0; k + 1 < n; ++k) sc[k] = E * s[k];
+  sc[n - 1] = J.axes[n - 1];
+}
+
+/// The joint velocity and bias of a rotational joint from its S columns sc (child coordinates):
+/// vJ = [w; 0] with w = sum_k qd_k sc_k, c_J = [cw; 0] with cw = sum_{k<l} qd_k qd_l sc_k x sc_l
+/// (Joint::motion).
+EIGEN_ALWAYS_INLINE void rotationalJointMotion(int n, const Vec3* sc, const double* qd, Vec3& w, Vec3& cw) {
+  w = qd[0] * sc[0];
+  cw.setZero();
+  for (int k = 1; k < n; ++k) w += qd[k] * sc[k];
+  for (int k = 0; k + 1 < n; ++k)
+    for (int l = k + 1; l < n; ++l) cw += (qd[k] * qd[l]) * sc[k].cross(sc[l]);
+}
+
+}  // namespace detail
+
 /// Joint-local quantities of body i: Xj, S, vJ, c_J (into data.c), Xup. Used by the forward
 /// pass of the body-frame recursions (forward kinematics, RNEA, CRBA, the Lagrange assembly;
 /// aba and hybrid dynamics work in each tree's reference frame, aba_steps.hpp). v may be
