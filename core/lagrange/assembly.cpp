@@ -20,27 +20,18 @@ void LagrangeDynamics::bodyKinematics(const Model& model, int i, const VecX& q, 
   Motion& ci = data_.c[i];
   const int n = J.rotationAxes();
   if (n > 0) {
-    // Revolute, universal, Euler: M = the joint frame's axes in parent coordinates, turned by
-    // the joint's rotations into the child's (Joint::rotateAxes, which also gives s_k = axis k
-    // in parent coordinates). Xj has no translation, so Xup = (M^T, r_tree); in child
-    // coordinates S_k = [E s_k; 0], and the last axis is a_{n-1} itself (R(a, q)^T a = a).
+    // Revolute, universal, Euler: Xup = (E, r_tree) and S's columns [sc_k; 0] from the rotation
+    // chain, vJ = [w; 0], c_J = [cJ; 0] -- the routines jointKinematics uses (kinematics.hpp).
     const Transform& Xt = model.Xtree[i];
-    Mat3 M = Xt.E.transpose();
-    Vec3 s[3];
-    J.rotateAxes(qi, M, s, data_.joint_code[i].axis);
-    const Mat3 E = M.transpose();
+    Mat3 E;
+    Vec3 sc[3];
+    detail::rotationalJointAxes(J, Xt, data_.joint_code[i], qi, E, sc);
     Xup.E = E;
     Xup.r = Xt.r;
-    Vec3 sc[3];
-    for (int k = 0; k + 1 < n; ++k) sc[k] = E * s[k];
-    sc[n - 1] = J.axes[n - 1];
     // S itself is not stored: the S(q)-dependent bases are all the call needs of it.
     if (n > 1) updateRotationalBases(n, sc, F_[i], Tconst_[i]);
-    // vJ = [w; 0], c_J = [sum_{k<l} qd_k qd_l s_k x s_l; 0] (Joint::motion).
-    Vec3 w = qdi[0] * sc[0], cJ = Vec3::Zero();
-    for (int k = 1; k < n; ++k) w += qdi[k] * sc[k];
-    for (int k = 0; k + 1 < n; ++k)
-      for (int l = k + 1; l < n; ++l) cJ += (qdi[k] * qdi[l]) * sc[k].cross(sc[l]);
+    Vec3 w, cJ;
+    detail::rotationalJointMotion(n, sc, qdi, w, cJ);
     if (p < 0) {  // v = vJ, c = c_J (vJ x vJ = 0)
       vi.head<3>() = w;
       vi.tail<3>().setZero();
