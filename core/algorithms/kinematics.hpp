@@ -56,11 +56,20 @@ inline void bodyVelocityStep(const Model& model, Data& data, int i, const VecX& 
   if (p < 0) {
     data.X0[i] = Xup;
     data.v[i] = data.vJ[i];
-  } else {
-    data.X0[i] = Xup * data.X0[p];
-    data.v[i] = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
+    data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
+    return;
   }
-  data.c[i] += crossMotion(data.v[i], data.vJ[i]);  // c_i = c_J + v_i x vJ
+  data.X0[i] = Xup * data.X0[p];
+  Motion& vi = data.v[i];
+  vi = Xup.apply(data.v[p]) + data.vJ[i];  // v_i = Xup v_p + S qd
+  Motion& ci = data.c[i];
+  if (data.joint_code[i].rotational) {  // vJ = [w; 0], c_J = [cw; 0]: c_i = [cw + w_i x w; u_i x w]
+    const Vec3 w = data.vJ[i].head<3>();
+    ci.head<3>() += vi.head<3>().cross(w);
+    ci.tail<3>() = vi.tail<3>().cross(w);
+  } else {
+    ci += crossMotion(vi, data.vJ[i]);  // c_i = c_J + v_i x vJ
+  }
 }
 
 /// Poses only: data.Xj, Xup, X0, S.                          q: nq
