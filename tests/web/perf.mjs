@@ -424,27 +424,22 @@ if (ONLY.has('frame')) {
       console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${f(r.work.median)} / ${f(r.work.p95)} / ${f(r.work.max)} (${r.work.n}) | ${f(r.render.median)} | ${f(r.interval.median, 1)} | ` +
         `${f(r.heapFramePath, 0)} | ${f(r.heapHud, 0)} | ${f(r.heapCharts, 0)} | ${f(r.heapDraw, 0)} | ${f(r.heapMessages, 0)} | ${f(r.heapBytesPerSecond / 1024, 0)} KiB/s |`);
     }
-  console.log('\npage work [ms] median / p95 / max (frames): frames without the HUD or the chart redraw | frames with either');
-  for (const draw of [true, false])
-    for (const b of builds) {
-      const r = get('frame', b.name, (x) => x.draw === draw);
-      const w = (x) => (x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
-      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(r.workPlain)} | ${w(r.workPeriodic)} |`);
-    }
-  console.log('\nthread CPU time of the frame callback [ms] (Chrome trace; the WebGL submission included, what the OS ran instead left out): all frames | frames without the HUD or the chart redraw | frames with either');
-  for (const draw of [true, false])
-    for (const b of builds) {
-      const r = get('frame', b.name, (x) => x.draw === draw), q = r.cpu;
-      const w = (x) => (x && x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
-      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(q && q.work)} | ${w(q && q.workPlain)} | ${w(q && q.workPeriodic)} |`);
-    }
-  console.log('\nthe same while the heap profiler samples (it slows code that allocates): all frames | frames without the HUD or the chart redraw | frames with either');
-  for (const draw of [true, false])
-    for (const b of builds) {
-      const r = get('frame', b.name, (x) => x.draw === draw), q = r.sampled;
-      const w = (x) => (x && x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
-      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${w(q && q.work)} | ${w(q && q.workPlain)} | ${w(q && q.workPeriodic)} |`);
-    }
+  const w = (x) => (x && x.n ? `${x.median.toFixed(2)} / ${x.p95.toFixed(2)} / ${x.max.toFixed(2)} (${x.n})` : '–');
+  // one row per build and drawing mode: the columns `pick` reads from each build's frame result
+  const table = (title, pick) => {
+    console.log(title);
+    for (const draw of [true, false])
+      for (const b of builds) {
+        const cols = pick(get('frame', b.name, (x) => x.draw === draw)).map(w);
+        console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${cols.join(' | ')} |`);
+      }
+  };
+  table('\npage work [ms] median / p95 / max (frames): frames without the HUD or the chart redraw | frames with either',
+    (r) => [r.workPlain, r.workPeriodic]);
+  table('\nthread CPU time of the frame callback [ms] (Chrome trace; the WebGL submission included, what the OS ran instead left out): all frames | frames without the HUD or the chart redraw | frames with either',
+    (r) => [r.cpu && r.cpu.work, r.cpu && r.cpu.workPlain, r.cpu && r.cpu.workPeriodic]);
+  table('\nthe same while the heap profiler samples (it slows code that allocates): all frames | frames without the HUD or the chart redraw | frames with either',
+    (r) => [r.sampled && r.sampled.work, r.sampled && r.sampled.workPlain, r.sampled && r.sampled.workPeriodic]);
   console.log('\nframe path: the functions that allocated [B per frame]; then the frame path with the HUD and the chart redraw held off (frames): B per frame, by function');
   for (const draw of [true, false])
     for (const b of builds) {
