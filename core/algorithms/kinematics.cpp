@@ -6,7 +6,8 @@ void jointKinematics(const Model& model, Data& data, int i, const VecX& q, const
   const ArticulatedJointCode& code = data.joint_code[i];
   if (code.rotational) {
     // Revolute, universal, Euler: the rotation chain gives Xup's E and S at once
-    // (detail::rotationalJointAxes); Joint::calc's general path costs ~2x as much.
+    // (detail::rotationalJointAxes): ~480 instructions a body against ~560 for Joint::calc
+    // and the Xup product (callgrind, RNEA on the human).
     const Joint& J = model.joints[i];
     const Transform& Xt = model.Xtree[i];
     const int n = J.nv;
