@@ -5,48 +5,13 @@
 
 #include <cmath>
 
+#include "core/lagrange/lagrange_kernels.hpp"
 #include "core/multibody/dispatch.hpp"
 #include "core/spatial/cholesky.hpp"
 
 namespace anthrodyn {
 
 namespace {
-
-// Body pivot D = [A B; B^T Dl] (angular / linear 3 x 3 blocks, symmetric positive definite)
-// inverted blockwise: W = A^-1 B, the Schur complement Sl = Dl - B^T W, and
-//     D^-1 = [A^-1 + W Sl^-1 W^T   -W Sl^-1]
-//            [-Sl^-1 W^T            Sl^-1  ]
-// Ainv, W and Sl are kept: they give Nc^-1 of rotational joints without another inverse.
-void invertPivot(const Mat6& D, Mat3& Ainv, Mat3& W, Mat3& Sl, Mat6& Dinv) {
-  symmetricInverse3(D.data(), 6, Ainv.data());
-  W.noalias() = Ainv * D.topRightCorner<3, 3>();
-  Sl = D.bottomRightCorner<3, 3>();
-  Sl.noalias() -= D.bottomLeftCorner<3, 3>() * W;
-  Mat3 Sli;
-  symmetricInverse3(Sl.data(), 3, Sli.data());
-  const Mat3 Dal = -W * Sli;
-  Mat3 Daa = Ainv;
-  Daa.noalias() -= Dal * W.transpose();
-  Dinv.topLeftCorner<3, 3>() = Daa;
-  Dinv.topRightCorner<3, 3>() = Dal;
-  Dinv.bottomLeftCorner<3, 3>() = Dal.transpose();
-  Dinv.bottomRightCorner<3, 3>() = Sli;
-}
-
-// Parent update of the linear rows of a rotational joint, K = Xup^T [0; 1] = [rx E^T; E^T]
-// (Xup = (E, r)): K Sl K^T = [rx L rx^T, rx L; L rx^T, L] with L = E^T Sl E.
-void addLinearJointToParent(const Transform& X, const Mat3& Sl, Mat6& Dp) {
-  const Mat3 L = X.E.transpose() * (Sl * X.E);
-  Mat3 G;  // rx L: column j = r x L_j
-  for (int j = 0; j < 3; ++j) G.col(j) = X.r.cross(L.col(j));
-  Dp.bottomRightCorner<3, 3>() += L;
-  Dp.topRightCorner<3, 3>() += G;
-  Dp.bottomLeftCorner<3, 3>() += G.transpose();
-  for (int j = 0; j < 3; ++j) {  // (G rx^T)_ij = (r x G^T_j)_i, symmetric
-    const Vec3 c = X.r.cross(Vec3(G.row(j).transpose()));
-    Dp.block<3, 1>(0, j) += c;
-  }
-}
 
 // Joint pivot of a rotational joint: C = [0 Ca; 1 0] (linear directions first, then ma
 // rotational columns Ca, 3 x ma). Baraff's Nc = C^T D^-1 C has the linear block
@@ -55,13 +20,16 @@ void addLinearJointToParent(const Transform& X, const Mat3& Sl, Mat6& Dp) {
 //             [sigma^-1 Ca^T W                sigma^-1       ]
 // Eliminating the joint adds Xup^T C Nc^-1 C^T Xup to the parent's D_p, and
 //     C Nc^-1 C^T = blockdiag(0, Sl) + U sigma^-1 U^T,   U = [Ca; W^T Ca]  (6 x ma),
-// so the update is the linear rows' (addLinearJointToParent) plus the rank-ma term
-// K sigma^-1 K^T with K = Xup^T U: ma force transforms, no 6 x 6 congruence.
+// so the update is the linear rows' plus the rank-ma term K sigma^-1 K^T with K = Xup^T U:
+// ma force transforms, no 6 x 6 congruence (both in kernels::addJointToParent,
+// lagrange_kernels.hpp; the body pivot's inverse is kernels::invertPivot).
 // Euler and spherical joints (ma = 0): Nc^-1 = Sl. X, Dp: null for a root.
 template <int ma>
 void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const MatS& C, const Transform* X,
                           Mat6& Ninv, Mat6* Dp) {
   Ninv.topLeftCorner<3, 3>() = Sl;
+  kernels::Mat6A<ma> K;
+  kernels::MatAA<ma> sinv;
   if constexpr (ma > 0) {
     using M3a = Eigen::Matrix<double, 3, ma>;
     using Ma3 = Eigen::Matrix<double, ma, 3>;
@@ -69,7 +37,7 @@ void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const
     const M3a Ca = C.template block<3, ma>(0, 3);
     const M3a AiCa = Ainv * Ca;
     const Maa sigma = Ca.transpose() * AiCa;
-    const Maa sinv = sigma.inverse();  // ma <= 3: closed form
+    sinv = sigma.inverse();  // ma <= 3: closed form
     const Ma3 CW = Ca.transpose() * W;
     const Ma3 Nrl = sinv * CW;  // (Nc^-1)_rl = sigma^-1 Ca^T W
     Ninv.template topLeftCorner<3, 3>().noalias() += CW.transpose() * Nrl;
@@ -78,17 +46,14 @@ void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const
     Ninv.template block<ma, ma>(3, 3) = sinv;
     if (!Dp) return;
     // K = Xup^T U, column k: f = E^T (W^T Ca)_k, n = E^T Ca_k + r x f.
-    Eigen::Matrix<double, 6, ma> K;
     const Mat3 Et = X->E.transpose();
     for (int k = 0; k < ma; ++k) {
       const Vec3 f = Et * CW.row(k).transpose();
       K.col(k).template head<3>() = Et * Ca.col(k) + X->r.cross(f);
       K.col(k).template tail<3>() = f;
     }
-    const Eigen::Matrix<double, 6, ma> G = K * sinv;
-    Dp->noalias() += G * K.transpose();
   }
-  if (Dp) addLinearJointToParent(*X, Sl, *Dp);
+  if (Dp) kernels::addJointToParent<ma>(*X, Sl, K, sinv, *Dp);
 }
 
 // Any other joint (prismatic, free with prescribed DOFs): Nc = C^T D^-1 C by products,
@@ -115,7 +80,7 @@ void LagrangeDynamics::invertLeafPivots(const Model& model) {
   for (int i = 0; i < N_; ++i)
     if (leaf_[i]) {
       D_[i] = model.inertia[i].matrix();
-      invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
+      kernels::invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
     }
 }
 
@@ -126,7 +91,7 @@ void LagrangeDynamics::invertLeafPivots(const Model& model) {
 void LagrangeDynamics::factor() {
   for (int i = N_ - 1; i >= 0; --i) {
     // Leaves keep D_i = M_i: their D^-1 (and A^-1, W, Sl) are the constructor's.
-    if (!leaf_[i]) invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
+    if (!leaf_[i]) kernels::invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
     const MatS& C = C_[i];
     const int m = static_cast<int>(C.cols());
     if (m == 0) continue;

@@ -1,5 +1,6 @@
-// The WebAssembly SIMD kernels (core/algorithms/aba_kernels_simd128.hpp) against the scalar
-// reference (kernels::scalar, aba_kernels.hpp), in WebAssembly: compiled with -msimd128 by the
+// The WebAssembly SIMD kernels (core/algorithms/aba_kernels_simd128.hpp,
+// core/lagrange/lagrange_kernels_simd128.hpp) against the scalar reference (kernels::scalar,
+// aba_kernels.hpp, lagrange_kernels.hpp), in WebAssembly: compiled with -msimd128 by the
 // emscripten tree (target anthrodyn_kernels_check, wasm/CMakeLists.txt, not in `all`) and run
 // under Node by `scripts/web.sh test`:
 //
@@ -14,10 +15,20 @@
 // S square and invertible gives Ia = 0 exactly, rounding noise in both versions). Each must
 // be <= 1e-13. An angular S gets NaN in its unread rows 3..5: reading them would show. Exit
 // status 1 on any failure; one line per kernel with its worst error.
+//
+// The Lagrange factor's kernels: invertPivot on pivots shaped like the factor's (a body
+// inertia plus joint updates: symmetric positive definite, moderately conditioned), each
+// output relative to its own max |scalar| (an inverse's rounding grows with the condition
+// number: the pivots drawn here have cond(D) < 1e3 or are redrawn); addJointToParent<ma>
+// for ma = 0..3 with a random rotation and offset, error relative to the magnitude of the
+// terms, max (|Dp| + |K_l| |L| |K_l|^T + |K| |sigma^-1| |K|^T), K_l = [rx; 1], |L| =
+// |E|^T |Sl| |E|.
 #if !defined(__wasm_simd128__)
 #error "kernels_check.cpp checks the -msimd128 kernels: compile it with -msimd128"
 #endif
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -27,6 +38,7 @@
 #include <string>
 
 #include "core/algorithms/aba_kernels.hpp"
+#include "core/lagrange/lagrange_kernels.hpp"
 
 namespace {
 
@@ -153,14 +165,77 @@ void checkInertiaApply() {
   w.report();
 }
 
+/// A random pivot like the factor's: an SPD 6 x 6 with cond < 1e3 (redrawn otherwise).
+Mat6 randomPivot() {
+  for (;;) {
+    const Mat6 D = randomSpd();
+    const Eigen::SelfAdjointEigenSolver<Mat6> es(D, Eigen::EigenvaluesOnly);
+    if (es.eigenvalues()(5) < 1e3 * es.eigenvalues()(0)) return D;
+  }
+}
+
+void checkInvertPivot() {
+  Worst wA{"invertPivot A^-1"}, wW{"invertPivot W"}, wS{"invertPivot Sl"}, wD{"invertPivot D^-1"};
+  for (int t = 0; t < kTrials; ++t) {
+    const Mat6 D = randomPivot();
+    Mat3 A0, W0, S0, A1, W1, S1;
+    Mat6 Di0, Di1;
+    K::scalar::invertPivot(D, A0, W0, S0, Di0);
+    K::simd128::invertPivot(D, A1, W1, S1, Di1);
+    wA.add(relErr(A1.data(), A0.data(), 9));
+    wW.add(relErr(W1.data(), W0.data(), 9));
+    wS.add(relErr(S1.data(), S0.data(), 9));
+    wD.add(relErr(Di1.data(), Di0.data(), 36));
+  }
+  wA.report();
+  wW.report();
+  wS.report();
+  wD.report();
+}
+
+template <int ma>
+void checkJointToParent() {
+  Worst w{"addJointToParent<" + std::to_string(ma) + "> Dp"};
+  for (int t = 0; t < kTrials; ++t) {
+    Transform X;
+    X.E = Eigen::Quaterniond(U(rng), U(rng), U(rng), U(rng)).normalized().toRotationMatrix();
+    X.r = 0.4 * Vec3(U(rng), U(rng), U(rng));
+    Mat3 M3;
+    for (int i = 0; i < 9; ++i) M3.data()[i] = U(rng);
+    const Mat3 Sl = M3 * M3.transpose() + 0.1 * Mat3::Identity();
+    kernels::Mat6A<ma> Kc;
+    kernels::MatAA<ma> sinv;
+    for (int i = 0; i < 6 * ma; ++i) Kc.data()[i] = U(rng);
+    if constexpr (ma > 0) {
+      kernels::MatAA<ma> Ms;
+      for (int i = 0; i < ma * ma; ++i) Ms.data()[i] = U(rng);
+      sinv = Ms * Ms.transpose() + 0.1 * kernels::MatAA<ma>::Identity();
+    }
+    const Mat6 Dp = randomSpd();
+    Mat6 D0 = Dp, D1 = Dp;
+    K::scalar::addJointToParent<ma>(X, Sl, Kc, sinv, D0);
+    K::simd128::addJointToParent<ma>(X, Sl, Kc, sinv, D1);
+    Eigen::Matrix<double, 6, 3> Kl;
+    Kl << 0.0, -X.r[2], X.r[1], X.r[2], 0.0, -X.r[0], -X.r[1], X.r[0], 0.0, Mat3::Identity();
+    const Mat3 Labs = X.E.cwiseAbs().transpose() * Sl.cwiseAbs() * X.E.cwiseAbs();
+    Mat6 scale = Dp.cwiseAbs() + Kl.cwiseAbs() * Labs * Kl.cwiseAbs().transpose();
+    if constexpr (ma > 0) scale += Kc.cwiseAbs() * sinv.cwiseAbs() * Kc.cwiseAbs().transpose();
+    w.add(relErr(D1.data(), D0.data(), 36, scale.maxCoeff()));
+  }
+  w.report();
+}
+
 }  // namespace
 
 int main() {
   // The names the recursions call are the SIMD ones in this build.
   const bool dispatched = &K::projectInertia<2, true> == &K::simd128::projectInertia<2, true> &&
                           &K::articulatedInertia<3> == &K::simd128::articulatedInertia<3> &&
-                          &K::inertiaApply == &K::simd128::inertiaApply;
-  std::printf("kernels::projectInertia, articulatedInertia, inertiaApply are the simd128 ones: %s\n",
+                          &K::inertiaApply == &K::simd128::inertiaApply &&
+                          &K::invertPivot == &K::simd128::invertPivot &&
+                          &K::addJointToParent<2> == &K::simd128::addJointToParent<2>;
+  std::printf("kernels::projectInertia, articulatedInertia, inertiaApply, invertPivot, addJointToParent are the "
+              "simd128 ones: %s\n",
               dispatched ? "yes" : "NO");
   if (!dispatched) ++failures;
   checkProjection<1, true>();
@@ -179,6 +254,11 @@ int main() {
   checkArticulated<5>();
   checkArticulated<6>();
   checkInertiaApply();
+  checkInvertPivot();
+  checkJointToParent<0>();  // Euler joints
+  checkJointToParent<1>();  // universal
+  checkJointToParent<2>();  // revolute
+  checkJointToParent<3>();  // fixed joints; prescribed DOFs add rotational rows (ma = m - 3)
   std::printf("%s\n", failures == 0 ? "kernels_check: all kernels agree with the scalar path to 1e-13"
                                     : "kernels_check: FAILED");
   return failures == 0 ? 0 : 1;
