@@ -18,6 +18,7 @@ void LagrangeDynamics::bodyKinematics(const Model& model, int i, const VecX& q, 
   Transform& Xup = data_.Xup[i];
   Motion& vi = data_.v[i];
   Motion& ci = data_.c[i];
+  Vec3& gi = w_->g(i);
   const int n = J.rotationAxes();
   if (n > 0) {
     // Revolute, universal, Euler: Xup = (E, r_tree) and S's columns [sc_k; 0] from the rotation
@@ -37,7 +38,7 @@ void LagrangeDynamics::bodyKinematics(const Model& model, int i, const VecX& q, 
       vi.tail<3>().setZero();
       ci.head<3>() = cJ;
       ci.tail<3>().setZero();
-      g_[i] = E * a0_.tail<3>();
+      gi = E * a0_.tail<3>();
     } else {
       const Vec3 wp = data_.v[p].head<3>();
       const Vec3 wi = E * wp + w;
@@ -46,16 +47,16 @@ void LagrangeDynamics::bodyKinematics(const Model& model, int i, const VecX& q, 
       vi.tail<3>() = ui;
       ci.head<3>() = cJ + wi.cross(w);  // c_J + v x vJ
       ci.tail<3>() = ui.cross(w);
-      g_[i] = E * g_[p];
+      gi = E * w_->g(p);
     }
   } else {
     jointKinematics(model, data_, i, q, v.data());  // Xj, Xup, S, vJ, c_J into c
     if (p < 0) {
       vi = data_.vJ[i];
-      g_[i] = Xup.E * a0_.tail<3>();
+      gi = Xup.E * a0_.tail<3>();
     } else {
       vi = Xup.apply(data_.v[p]) + data_.vJ[i];
-      g_[i] = Xup.E * g_[p];
+      gi = Xup.E * w_->g(p);
     }
     ci += crossMotion(vi, data_.vJ[i]);
   }
@@ -83,8 +84,9 @@ void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, 
   const int m = static_cast<int>(C.cols());
   // Rows C^T (a_i - Xup a_p) = C^T c_i (+ prescribed accelerations); a_p of the world = a0.
   Motion crhs = data_.c[i];
-  if (p < 0) crhs.tail<3>() += g_[i];  // Xup a0 = [0; g_i]
-  Vec6& r = r_[i];
+  BodyWork& b = w_->at(i);
+  if (p < 0) crhs.tail<3>() += b.g;  // Xup a0 = [0; g_i]
+  Vec6& r = b.r;
   if (rotational_[i]) {  // C = [0 Ca; 1 0]
     r.head<3>() = crhs.tail<3>();
     for (int c = 3; c < m; ++c) r[c] = C.col(c).head<3>().dot(crhs.head<3>());
@@ -99,22 +101,22 @@ void LagrangeDynamics::assembleBody(const Model& model, int i, const VecX& tau, 
   const Motion& vi = data_.v[i];
   Force fk = -crossForce(vi, I.apply(vi));
   if (fext) fk += (*fext)[i];
-  Force& fa = fact_[i];
+  Force& fa = b.fact;
   if (rotational_[i]) {  // F = [Fa; 0]: fa = [Fa tau; 0], Xup^T fa = [E^T Fa tau; 0]
     Vec3 n = Vec3::Zero();
     for (int k = 0; k < nvi; ++k) n += tau[iv + k] * F_[i].col(k).head<3>();
     fa.head<3>() = n;
     fa.tail<3>().setZero();
     fk.head<3>() += n;
-    if (p >= 0 && nvi > 0) fknown_[p].head<3>().noalias() -= data_.Xup[i].E.transpose() * n;
+    if (p >= 0 && nvi > 0) w_->fknown(p).head<3>().noalias() -= data_.Xup[i].E.transpose() * n;
   } else {
     fa.setZero();
     for (int k = 0; k < nvi; ++k) fa.noalias() += tau[iv + k] * F_[i].col(k);
     fk += fa;
-    if (p >= 0 && nvi > 0) fknown_[p] -= data_.Xup[i].applyTransposeForce(fa);
+    if (p >= 0 && nvi > 0) w_->fknown(p) -= data_.Xup[i].applyTransposeForce(fa);
   }
-  fknown_[i] = fk;
-  if (!leaf_[i]) I.matrix(D_[i]);  // D_i = M_i, plus the children's updates in factor()
+  b.fknown = fk;
+  if (!leaf_[i]) I.matrix(b.D);  // D_i = M_i, plus the children's updates in factor()
 }
 
 void LagrangeDynamics::assembleExtraRows(double t) {
@@ -127,8 +129,8 @@ void LagrangeDynamics::assembleExtraRows(double t) {
   // Rows act on a_g = a + X0 a0: G a = gamma  <=>  G a_g = gamma + G X0 a0.
   for (int j = 0; j < l_; ++j) {
     ConstraintRow& rw = rows_[j];
-    if (rw.bodyA >= 0) rw.gamma += rw.gA.tail<3>().dot(g_[rw.bodyA]);  // X0 a0 = [0; g]
-    if (rw.bodyB >= 0) rw.gamma += rw.gB.tail<3>().dot(g_[rw.bodyB]);
+    if (rw.bodyA >= 0) rw.gamma += rw.gA.tail<3>().dot(w_->g(rw.bodyA));  // X0 a0 = [0; g]
+    if (rw.bodyB >= 0) rw.gamma += rw.gB.tail<3>().dot(w_->g(rw.bodyB));
   }
 }
 
@@ -137,6 +139,7 @@ void LagrangeDynamics::assembleMaximal(const Model& model, const std::vector<Tra
                                        const std::vector<Motion>& joint_error, const VecX& tau, double t,
                                        const ExternalForces* fext) {
   checkModel(model);
+  w_ = &full_;  // factored once, solved twice over the whole scene (maximal.cpp)
   a0_ = gravityOffset(model);
   baumgarte_tree_ = true;
   static const double kZero[6] = {0, 0, 0, 0, 0, 0};
@@ -145,7 +148,7 @@ void LagrangeDynamics::assembleMaximal(const Model& model, const std::vector<Tra
     const int p = parent_[i];
     data_.X0[i] = X0[i];
     data_.v[i] = vb[i];
-    g_[i] = X0[i].E * a0_.tail<3>();
+    w_->g(i) = X0[i].E * a0_.tail<3>();
     // Actual relative transform (drifts off the joint model), relative twist vJ.
     data_.Xup[i] = p < 0 ? X0[i] : X0[i] * X0[p].inverse();
     data_.vJ[i] = p < 0 ? vb[i] : Motion(vb[i] - data_.Xup[i].apply(vb[p]));
@@ -169,7 +172,7 @@ void LagrangeDynamics::assembleMaximal(const Model& model, const std::vector<Tra
   }
   basis_dirty_ = false;
   assembleExtraRows(t);
-  factor();
+  factor(0, N_);
 }
 
 }  // namespace anthrodyn

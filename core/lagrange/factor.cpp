@@ -79,8 +79,8 @@ void genericJointPivot(const Mat6& Dinv, const MatS& C, Mat6& Ninv, Mat6& P) {
 void LagrangeDynamics::invertLeafPivots(const Model& model) {
   for (int i = 0; i < N_; ++i)
     if (leaf_[i]) {
-      D_[i] = model.inertia[i].matrix();
-      kernels::invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
+      w_->D(i) = model.inertia[i].matrix();
+      kernels::invertPivot(w_->D(i), w_->Ainv(i), w_->W(i), w_->Sl(i), w_->Dinv(i));
     }
 }
 
@@ -88,25 +88,26 @@ void LagrangeDynamics::invertLeafPivots(const Model& model) {
 // joint nodes are already eliminated) D_i = M_i - sum J_c^T D_c J_c; its joint node c_i has
 // D_c = -C^T D_i^-1 C (= -Nc) and off-diagonal J_c = D_c^-1 H_{c,p} with H_{c,p} = -K^T,
 // K = Xup^T C. Eliminating c_i adds K Nc^-1 K^T to the parent's block: no fill-in.
-void LagrangeDynamics::factor() {
-  for (int i = N_ - 1; i >= 0; --i) {
+void LagrangeDynamics::factor(int b0, int b1) {
+  for (int i = b1 - 1; i >= b0; --i) {
     // Leaves keep D_i = M_i: their D^-1 (and A^-1, W, Sl) are the constructor's.
-    if (!leaf_[i]) kernels::invertPivot(D_[i], Ainv_[i], W_[i], Sl_[i], Dinv_[i]);
+    BodyWork& b = w_->at(i);
+    if (!leaf_[i]) kernels::invertPivot(b.D, b.Ainv, b.W, b.Sl, b.Dinv);
     const MatS& C = C_[i];
     const int m = static_cast<int>(C.cols());
     if (m == 0) continue;
-    Mat6& Ninv = Ninv_[i];
+    Mat6& Ninv = b.Ninv;
     const int p = parent_[i];
     if (rotational_[i]) {
       const Transform* X = p >= 0 ? &data_.Xup[i] : nullptr;
-      Mat6* Dp = p >= 0 ? &D_[p] : nullptr;
+      Mat6* Dp = p >= 0 ? &w_->D(p) : nullptr;
       withJointSize<0, 1, 2, 3>(m - 3, [&](auto MA) {  // ma rotational rows after the three linear ones
-        rotationalJointPivot<decltype(MA)::value>(Ainv_[i], W_[i], Sl_[i], C, X, Ninv, Dp);
+        rotationalJointPivot<decltype(MA)::value>(b.Ainv, b.W, b.Sl, C, X, Ninv, Dp);
       });
     } else {
       Mat6 P;  // C Nc^-1 C^T: eliminating joint i adds Xup^T P Xup = K Nc^-1 K^T to D_p
-      genericJointPivot(Dinv_[i], C, Ninv, P);
-      if (p >= 0) addTransformedInertiaToParent(data_.Xup[i], P, D_[p]);
+      genericJointPivot(b.Dinv, C, Ninv, P);
+      if (p >= 0) addTransformedInertiaToParent(data_.Xup[i], P, w_->D(p));
     }
   }
   // Faure: Y = H^-1 [G^T; 0] column by column (l tree solves) and the Schur complement G Y.
@@ -119,7 +120,7 @@ void LagrangeDynamics::factor() {
     const ConstraintRow& rw = rows_[k];
     if (rw.bodyA >= 0) yb.segment<6>(6 * rw.bodyA) += rw.gA;
     if (rw.bodyB >= 0) yb.segment<6>(6 * rw.bodyB) += rw.gB;
-    treeSolve(yb, yc);
+    treeSolve(yb.data(), yc.data(), 0, N_);
   }
   for (int j = 0; j < l_; ++j) {
     const ConstraintRow& rw = rows_[j];

@@ -3,6 +3,7 @@
 // bases.cpp, assembly.cpp, factor.cpp, tree_solve.cpp (docs/lagrange.md).
 #include "core/lagrange/lagrange.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -15,7 +16,6 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
     : N_(model.nbodies()),
       nv_(model.nv),
       data_(model),
-      g_(model.nbodies(), Vec3::Zero()),
       parent_(model.parent),
       Tconst_(N_),
       F_(N_),
@@ -23,21 +23,10 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       nT_(N_, 0),
       nP_(N_, 0),
       dof_body_(model.dof_body),
-      r_(N_, Vec6::Zero()),
       perr_(N_),
       verr_(N_),
-      fknown_(N_, Force::Zero()),
-      fact_(N_, Force::Zero()),
-      D_(N_, Mat6::Zero()),
-      Dinv_(N_, Mat6::Zero()),
-      Ainv_(N_, Mat3::Zero()),
-      W_(N_, Mat3::Zero()),
-      Sl_(N_, Mat3::Zero()),
-      Ninv_(N_, Mat6::Zero()),
       leaf_(N_, 1),
       rotational_(N_, 0),
-      xb_(VecX::Zero(6 * N_)),
-      xc_(VecX::Zero(6 * N_)),
       prescribed_(model.nv, 0),
       presc_acc_(VecX::Zero(model.nv)),
       qdd_(VecX::Zero(model.nv)),
@@ -45,6 +34,11 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       jtau_(VecX::Zero(model.nv)),
       abody_(N_, Motion::Zero()),
       delta_(N_, Motion::Zero()) {
+  full_.resize(N_);
+  int largest = 0;
+  for (std::size_t g = 0; g + 1 < data_.groups.size(); ++g) largest = std::max(largest, data_.groups[g + 1] - data_.groups[g]);
+  group_.resize(largest);
+  w_ = &full_;
   for (int i = 0; i < N_; ++i) {
     const Inertia& I = model.inertia[i];
     Eigen::LLT<Mat6> llt(I.matrix());
@@ -69,6 +63,24 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
   }
   invertLeafPivots(model);
   resizeExtra();
+}
+
+void LagrangeDynamics::Work::resize(int n) {
+  base = 0;
+  BodyWork zero;
+  zero.D.setZero();
+  zero.Dinv.setZero();
+  zero.Ninv.setZero();
+  zero.Ainv.setZero();
+  zero.W.setZero();
+  zero.Sl.setZero();
+  zero.r.setZero();
+  zero.fknown.setZero();
+  zero.fact.setZero();
+  zero.g.setZero();
+  body.assign(n, zero);
+  xb.setZero(6 * n);
+  xc.setZero(6 * n);
 }
 
 void LagrangeDynamics::checkModel(const Model& model) const {
@@ -184,6 +196,12 @@ const VecX& LagrangeDynamics::forwardDynamics(const Model& model, const VecX& q,
                                 std::to_string(N_));
   a0_ = gravityOffset(model);
   baumgarte_tree_ = false;
+  if (l_ == 0) {  // no extra rows: every pass over one group of trees, then the next
+    forwardGroups(model, q, v, tau, fext);
+    time_ = t;
+    return qdd_;
+  }
+  w_ = &full_;
   // Forward pass: kinematics (RBDA Table 5.1 first loop) and the rows of every joint.
   for (int i = 0; i < N_; ++i) {
     bodyKinematics(model, i, q, v);
@@ -191,10 +209,55 @@ const VecX& LagrangeDynamics::forwardDynamics(const Model& model, const VecX& q,
   }
   basis_dirty_ = false;
   assembleExtraRows(t);
-  factor();
+  factor(0, N_);
   solveAccelerations();
-  finishOutputs(model, tau);
+  finishOutputs(model, tau, 0, N_);
   return qdd_;
+}
+
+// forwardDynamics without extra rows, one group of trees (Data::groups) at a time through
+// assembly, factor, solve and outputs, in group_: the same arithmetic as the whole-scene
+// order (groups are independent), with the per-body work of a group in a buffer the next
+// group overwrites. Leaves' pivots are constant: copied from full_ (the constructor's). A
+// model of one group runs in full_ itself (no copies).
+void LagrangeDynamics::forwardGroups(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
+                                     const ExternalForces* fext) {
+  const std::vector<int>& groups = data_.groups;
+  const bool one = groups.size() <= 2;
+  Work& w = one ? full_ : group_;
+  w_ = &w;
+  for (std::size_t gi = 0; gi + 1 < groups.size(); ++gi) {
+    const int b0 = groups[gi], b1 = groups[gi + 1];
+    w.base = b0;
+    for (int i = b0; i < b1; ++i) {
+      if (leaf_[i] && !one) {
+        BodyWork& b = w.at(i);
+        const BodyWork& c = full_.at(i);
+        b.Dinv = c.Dinv;
+        b.Ainv = c.Ainv;
+        b.W = c.W;
+        b.Sl = c.Sl;
+      }
+      bodyKinematics(model, i, q, v);
+      assembleBody(model, i, tau, fext);
+    }
+    factor(b0, b1);
+    double* xb = w.xb.data();  // body b0 first
+    double* xc = w.xc.data();
+    const int n = b1 - b0;
+    for (int k = 0; k < n; ++k) {  // x_b = applied forces, x_c = the rows' right-hand sides
+      Eigen::Map<Vec6>(xb + 6 * k) = w.body[k].fknown;
+      Eigen::Map<Vec6>(xc + 6 * k) = w.body[k].r;
+    }
+    treeSolve(xb, xc, b0, b1);
+    for (int k = 0; k < n; ++k) {  // a_i = a_g,i - X0_i a0 (solveAccelerations)
+      Motion& a = abody_[b0 + k];
+      a = Eigen::Map<const Vec6>(xb + 6 * k);
+      a.tail<3>() -= w.body[k].g;
+    }
+    finishOutputs(model, tau, b0, b1);
+  }
+  basis_dirty_ = false;
 }
 
 }  // namespace anthrodyn

@@ -141,10 +141,11 @@ class LagrangeDynamics {
   void assembleBody(const Model& model, int i, const VecX& tau, const ExternalForces* fext);
   void assembleExtraRows(double t);
   void invertLeafPivots(const Model& model);
-  void factor();
-  void treeSolve(Eigen::Ref<VecX> xb, Eigen::Ref<VecX> xc) const;
+  void factor(int b0, int b1);
+  void treeSolve(double* xb, double* xc, int b0, int b1) const;
   void faureSolve(const VecX& r_extra);
-  void finishOutputs(const Model& model, const VecX& tau);
+  void finishOutputs(const Model& model, const VecX& tau, int b0, int b1);
+  void forwardGroups(const Model& model, const VecX& q, const VecX& v, const VecX& tau, const ExternalForces* fext);
 
   int N_ = 0;
   int nv_ = 0;
@@ -157,7 +158,6 @@ class LagrangeDynamics {
   // ---- kinematics of the current call (Data reused as workspace: Xup, S, c, v; X0 only with
   // extra constraints or in the maximal path; Xj, vJ only for joints without rotation axes)
   Data data_;
-  std::vector<Vec3> g_;      ///< nbodies: linear part of the gravity offset X0_i a0 = [0; g_i] (body coordinates)
   std::vector<int> parent_;  ///< nbodies
   // ---- per body: bases and rows (assembleBody) -------------------------------------------
   std::vector<MatS> Tconst_;  ///< nbodies: constant T of revolute/prismatic/spherical/fixed joints
@@ -167,24 +167,54 @@ class LagrangeDynamics {
   std::vector<int> nP_;       ///< nbodies: number of prescribed DOFs of the joint
   std::vector<int> dof_body_; ///< nv: body whose joint owns the DOF
   bool basis_dirty_ = true;   ///< prescriptions changed: rebuild every C_i at the next assembly
-  std::vector<Vec6> r_;       ///< nbodies: m_i right-hand side (no stabilisation; entries beyond m_i unused)
   std::vector<VecS> perr_;    ///< nbodies: m_i position error of the rows (maximal path; 0 for prescribed rows)
   std::vector<VecS> verr_;    ///< nbodies: m_i velocity error of the rows (maximal path)
-  std::vector<Force> fknown_; ///< nbodies: applied forces (fext, actuation, -v x* I v)
-  std::vector<Force> fact_;   ///< nbodies: actuation F tau of the joint (child coordinates)
-  // ---- Baraff factorisation (factor) --------------------------------------------------------
-  std::vector<Mat6> D_;     ///< nbodies: body pivot block M_i + sum K Nc^-1 K^T (non-leaves)
-  std::vector<Mat6> Dinv_;  ///< nbodies: D_i^-1 (block inverse; leaves: once, in the constructor)
-  std::vector<Mat3> Ainv_;  ///< nbodies: inverse of D_i's angular block A
-  std::vector<Mat3> W_;     ///< nbodies: A^-1 B (B: D_i's angular-linear block)
-  std::vector<Mat3> Sl_;    ///< nbodies: Schur complement D_ll - B^T A^-1 B = ((D^-1)_ll)^-1
-  std::vector<Mat6> Ninv_;  ///< nbodies: Nc^-1 (top-left m_i x m_i), Nc = C^T D^-1 C = -(joint pivot block)
+  // ---- per-body work of one call (assembly, factor, solve): Work, below ----------------------
   std::vector<char> leaf_;        ///< nbodies: no children (D_i = M_i at every call)
   std::vector<char> rotational_;  ///< nbodies: C = [0 Ca; 1 0] (all but prismatic and free joints)
   bool baumgarte_tree_ = false;           ///< joint rows carry Baumgarte terms (maximal path)
-  // ---- solution vectors ----------------------------------------------------------------------
-  VecX xb_;  ///< 6 nbodies: body accelerations a_i (with gravity offset) at 6 i
-  VecX xc_;  ///< 6 nbodies: -lambda_i at 6 i (first m_i entries)
+  /// The per-body quantities of one call that are not outputs, for the bodies
+  /// [base, base + size): entry k is body base + k. full_ holds the whole scene (the maximal
+  /// path and extra constraints factor once and solve more than once over it); group_ one
+  /// group of trees (Data::groups), which forwardDynamics without extra rows runs through
+  /// all its passes before the next, as aba does with Data::scratch: a call then writes
+  /// ~1.4 kB a body less into memory that does not stay in cache at K = 1000 humans.
+  struct BodyWork {
+    Mat6 D;       ///< body pivot block M_i + sum K Nc^-1 K^T (non-leaves)
+    Mat6 Dinv;    ///< D_i^-1 (block inverse; leaves: once, in the constructor, in full_)
+    Mat6 Ninv;    ///< Nc^-1 (top-left m_i x m_i), Nc = C^T D^-1 C = -(joint pivot block)
+    Mat3 Ainv;    ///< inverse of D_i's angular block A
+    Mat3 W;       ///< A^-1 B (B: D_i's angular-linear block)
+    Mat3 Sl;      ///< Schur complement D_ll - B^T A^-1 B = ((D^-1)_ll)^-1
+    Vec6 r;       ///< m_i right-hand side (no stabilisation; entries beyond m_i unused)
+    Force fknown; ///< applied forces (fext, actuation, -v x* I v)
+    Force fact;   ///< actuation F tau of the joint (child coordinates)
+    Vec3 g;       ///< linear part of the gravity offset X0_i a0 = [0; g_i] (body coordinates)
+  };
+  struct Work {
+    int base = 0;
+    std::vector<BodyWork> body;  ///< entry k: body base + k
+    VecX xb;                     ///< 6 per body: body accelerations a_i (with gravity offset)
+    VecX xc;                     ///< 6 per body: -lambda_i (first m_i entries)
+    void resize(int n);
+    BodyWork& at(int i) { return body[i - base]; }
+    Vec3& g(int i) { return at(i).g; }
+    Vec6& r(int i) { return at(i).r; }
+    Force& fknown(int i) { return at(i).fknown; }
+    Force& fact(int i) { return at(i).fact; }
+    Mat6& D(int i) { return at(i).D; }
+    Mat6& Dinv(int i) { return at(i).Dinv; }
+    Mat3& Ainv(int i) { return at(i).Ainv; }
+    Mat3& W(int i) { return at(i).W; }
+    Mat3& Sl(int i) { return at(i).Sl; }
+    Mat6& Ninv(int i) { return at(i).Ninv; }
+    double* xbAt(int i) { return xb.data() + 6 * (i - base); }  ///< body i's 6 entries of xb
+    double* xcAt(int i) { return xc.data() + 6 * (i - base); }
+  };
+  Work full_, group_;
+  /// The Work of the pass being run: set by every entry point (forwardDynamics, assembleMaximal,
+  /// solveAccelerations, solveProjection), so a copied or moved object never uses its source's.
+  Work* w_ = &full_;
   // ---- extra constraints (Faure) -------------------------------------------------------------
   std::vector<ExtraConstraint> extra_;
   std::vector<int> extra_id_;

@@ -78,36 +78,39 @@ struct JointStep {
 }  // namespace
 
 // Baraff 1996, sec. 7 ("solve"): forward substitution children-first, then pivots and
-// back substitution parents-first. In/out: xb (6 per body) and xc (6 per joint, first m_i).
-void LagrangeDynamics::treeSolve(Eigen::Ref<VecX> xb, Eigen::Ref<VecX> xc) const {
-  for (int i = N_ - 1; i >= 0; --i) {
-    Eigen::Map<Vec6> zb(xb.data() + 6 * i);
-    const Vec6 w = Dinv_[i] * zb;  // kept in xb until the second pass
+// back substitution parents-first, over the whole trees [b0, b1). In/out: xb (6 per body)
+// and xc (6 per joint, first m_i), body b0 first.
+void LagrangeDynamics::treeSolve(double* xb, double* xc, int b0, int b1) const {
+  for (int i = b1 - 1; i >= b0; --i) {
+    Eigen::Map<Vec6> zb(xb + 6 * (i - b0));
+    const BodyWork& b = w_->at(i);
+    const Vec6 w = b.Dinv * zb;  // kept in xb until the second pass
     zb = w;
     const int p = parent_[i];
-    double* zc = xc.data() + 6 * i;
-    double* zp = p >= 0 ? xb.data() + 6 * p : nullptr;
+    double* zc = xc + 6 * (i - b0);
+    double* zp = p >= 0 ? xb + 6 * (p - b0) : nullptr;
     const Transform& X = data_.Xup[i];
     const int m = static_cast<int>(C_[i].cols());
     if (rotational_[i])  // m >= 3
-      withJointSize<3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, true>::up(C_[i], Ninv_[i], X, w, zc, zp); });
+      withJointSize<3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, true>::up(C_[i], b.Ninv, X, w, zc, zp); });
     else if (m > 0)
-      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, false>::up(C_[i], Ninv_[i], X, w, zc, zp); });
+      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, false>::up(C_[i], b.Ninv, X, w, zc, zp); });
   }
-  for (int i = 0; i < N_; ++i) {
+  for (int i = b0; i < b1; ++i) {
     const int p = parent_[i];
-    double* zc = xc.data() + 6 * i;
-    double* xi = xb.data() + 6 * i;
-    const double* xp = p >= 0 ? xb.data() + 6 * p : nullptr;
+    double* zc = xc + 6 * (i - b0);
+    double* xi = xb + 6 * (i - b0);
+    const double* xp = p >= 0 ? xb + 6 * (p - b0) : nullptr;
+    const BodyWork& b = w_->at(i);
     const Transform& X = data_.Xup[i];
     const int m = static_cast<int>(C_[i].cols());
     if (rotational_[i])
       withJointSize<3, 4, 5, 6>(m, [&](auto M) {
-        JointStep<decltype(M)::value, true>::down(C_[i], Ninv_[i], Dinv_[i], X, xp, zc, xi);
+        JointStep<decltype(M)::value, true>::down(C_[i], b.Ninv, b.Dinv, X, xp, zc, xi);
       });
     else if (m > 0)  // (no rows: x_b = w)
       withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) {
-        JointStep<decltype(M)::value, false>::down(C_[i], Ninv_[i], Dinv_[i], X, xp, zc, xi);
+        JointStep<decltype(M)::value, false>::down(C_[i], b.Ninv, b.Dinv, X, xp, zc, xi);
       });
   }
 }
@@ -118,46 +121,53 @@ void LagrangeDynamics::faureSolve(const VecX& r_extra) {
   for (int j = 0; j < l_; ++j) {
     const ConstraintRow& rw = rows_[j];
     double s = -r_extra[j];
-    if (rw.bodyA >= 0) s += rw.gA.dot(xb_.segment<6>(6 * rw.bodyA));
-    if (rw.bodyB >= 0) s += rw.gB.dot(xb_.segment<6>(6 * rw.bodyB));
+    if (rw.bodyA >= 0) s += rw.gA.dot(full_.xb.segment<6>(6 * rw.bodyA));
+    if (rw.bodyB >= 0) s += rw.gB.dot(full_.xb.segment<6>(6 * rw.bodyB));
     mu_[j] = s;
   }
   schur_ldlt_.solveInPlace(mu_);
-  xb_.noalias() -= Yb_ * mu_;
-  xc_.noalias() -= Yc_ * mu_;
+  full_.xb.noalias() -= Yb_ * mu_;
+  full_.xc.noalias() -= Yc_ * mu_;
 }
 
+// The whole scene (full_): after assembleMaximal, or forwardDynamics with extra rows.
 const std::vector<Motion>& LagrangeDynamics::solveAccelerations() {
+  w_ = &full_;
+  VecX& xb = full_.xb;
+  VecX& xc = full_.xc;
   const double al = baumgarte_.alpha, be2 = baumgarte_.beta * baumgarte_.beta;
   for (int i = 0; i < N_; ++i) {
-    xb_.segment<6>(6 * i) = fknown_[i];
-    xc_.segment<6>(6 * i) = r_[i];  // the first m_i entries are the joint's rows
+    xb.segment<6>(6 * i) = w_->fknown(i);
+    xc.segment<6>(6 * i) = w_->r(i);  // the first m_i entries are the joint's rows
     if (baumgarte_tree_) {
       const int m = static_cast<int>(C_[i].cols());
-      xc_.segment(6 * i, m) -= 2.0 * al * verr_[i] + be2 * perr_[i];
+      xc.segment(6 * i, m) -= 2.0 * al * verr_[i] + be2 * perr_[i];
     }
   }
-  treeSolve(xb_, xc_);
+  treeSolve(xb.data(), xc.data(), 0, N_);
   for (int j = 0; j < l_; ++j) r_extra_[j] = rows_[j].gamma - 2.0 * al * rows_[j].phidot - be2 * rows_[j].phi;
   faureSolve(r_extra_);
   for (int i = 0; i < N_; ++i) {  // a_i = a_g,i - X0_i a0, X0 a0 = [0; g_i] (a0 has no angular part)
-    abody_[i] = xb_.segment<6>(6 * i);
-    abody_[i].tail<3>() -= g_[i];
+    abody_[i] = xb.segment<6>(6 * i);
+    abody_[i].tail<3>() -= w_->g(i);
   }
   lambda_extra_ = -mu_;
   return abody_;
 }
 
 const std::vector<Motion>& LagrangeDynamics::solveProjection(bool velocity_level) {
+  w_ = &full_;
+  VecX& xb = full_.xb;
+  VecX& xc = full_.xc;
   for (int i = 0; i < N_; ++i) {
-    xb_.segment<6>(6 * i).setZero();
+    xb.segment<6>(6 * i).setZero();
     const int m = static_cast<int>(C_[i].cols());
-    xc_.segment(6 * i, m) = velocity_level ? -verr_[i] : -perr_[i];
+    xc.segment(6 * i, m) = velocity_level ? -verr_[i] : -perr_[i];
   }
-  treeSolve(xb_, xc_);
+  treeSolve(xb.data(), xc.data(), 0, N_);
   for (int j = 0; j < l_; ++j) r_extra_[j] = velocity_level ? -rows_[j].phidot : -rows_[j].phi;
   faureSolve(r_extra_);
-  for (int i = 0; i < N_; ++i) delta_[i] = xb_.segment<6>(6 * i);
+  for (int i = 0; i < N_; ++i) delta_[i] = xb.segment<6>(6 * i);
   return delta_;
 }
 
@@ -184,10 +194,13 @@ Force constraintForce(const MatS& Cs, const double* xc) {
 // Outputs per joint: f = C lambda + F tau (lambda = -x_c), qdd = F^T (a_i - Xup a_p - c_i),
 // and S^T f = tau + S^T C lambda = tau plus the multipliers of the prescribed rows, exactly
 // (S^T T = 0 and S^T F = 1: the prescribed columns of C are columns of F).
-void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau) {
-  for (int i = 0; i < N_; ++i) {
+// Bodies [b0, b1) (whole trees), from the current Work.
+void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau, int b0, int b1) {
+  Work& w = *w_;
+  for (int i = b0; i < b1; ++i) {
     const int p = parent_[i], iv = model.idx_v[i];
-    const double* xc = xc_.data() + 6 * i;
+    const double* xc = w.xcAt(i);
+    const BodyWork& bw = w.at(i);
     const MatS& C = C_[i];
     const int m = static_cast<int>(C.cols()), nT = nT_[i];
     const int nvi = model.joints[i].nv;
@@ -195,15 +208,15 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau) {
       jtau_[iv + k] = tau[iv + k];
       if (nP_[i] > 0 && prescribed_[iv + k]) jtau_[iv + k] -= xc[row++];
     }
-    const Motion& ai = xb_.segment<6>(6 * i);
+    const Eigen::Map<const Motion> ai(w.xbAt(i));
     if (rotational_[i]) {  // C = [0 Ca; 1 0], F = [Fa; 0]: only angular parts of the accelerations
-      Vec3 n = fact_[i].head<3>();
+      Vec3 n = bw.fact.head<3>();
       for (int c = 3; c < m; ++c) n -= xc[c] * C.col(c).head<3>();
       fjoint_[i].head<3>() = n;
       fjoint_[i].tail<3>() = -Eigen::Map<const Vec3>(xc);
       if (nvi == 0) continue;
       Vec3 arel = ai.head<3>() - data_.c[i].head<3>();  // a_p of the world: a0 = [0; .]
-      if (p >= 0) arel.noalias() -= data_.Xup[i].E * xb_.segment<3>(6 * p);
+      if (p >= 0) arel.noalias() -= data_.Xup[i].E * Eigen::Map<const Vec3>(w.xbAt(p));
       for (int k = 0; k < nvi; ++k) qdd_[iv + k] = F_[i].col(k).head<3>().dot(arel);
       continue;
     }
@@ -215,10 +228,10 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau) {
       fjoint_[i] = fc;
       continue;
     }
-    const Motion arel = ai - (p < 0 ? spatial(Vec3::Zero(), g_[i]) : data_.Xup[i].apply(xb_.segment<6>(6 * p))) -
+    const Motion arel = ai - (p < 0 ? spatial(Vec3::Zero(), bw.g) : data_.Xup[i].apply(Eigen::Map<const Vec6>(w.xbAt(p)))) -
                         data_.c[i];
     withJointSize<1, 2, 3, 6>(nvi, [&](auto NV) {
-      jointOutputs<decltype(NV)::value>(F_[i], fact_[i], fc, arel, qdd_.data() + iv, fjoint_[i]);
+      jointOutputs<decltype(NV)::value>(F_[i], bw.fact, fc, arel, qdd_.data() + iv, fjoint_[i]);
     });
   }
 }
