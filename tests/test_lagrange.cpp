@@ -270,6 +270,62 @@ TEST(Lagrange, ASceneOfDifferentHumansMatchesAbaAndRnea) {
   EXPECT_LT(relDiff(VecX(r.a.head(kHumanDofs)), VecX(a0.head(kHumanDofs))), 1e-9);
 }
 
+// forwardDynamics without extra rows runs one group of trees at a time in a group-sized
+// buffer (a one-group model in the whole-scene one): the same arithmetic per body, so each
+// human of a scene gets bit for bit what that human alone gets (buildHuman: one group),
+// with and without prescribed DOFs.
+TEST(Lagrange, GroupedSceneIsBitIdenticalToEachHumanAlone) {
+  const std::vector<HumanParams> params{HumanParams{}, HumanParams{"female", 60, 1.62, 58, "default"},
+                                        HumanParams{"male", 25, 1.88, 92, "default"}};
+  Model scene;
+  for (std::size_t k = 0; k < params.size(); ++k)
+    appendHuman(scene, params[k], "h" + std::to_string(k) + "/", Vec3::Zero());
+  ASSERT_EQ(Data(scene).groups.size(), 4u);
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<Model> alone;
+  for (const HumanParams& p : params) alone.push_back(buildHuman(p));
+  const int nq1 = alone[0].nq, nv1 = alone[0].nv, nb1 = alone[0].nbodies();
+  VecX q(scene.nq), v(scene.nv), tau(scene.nv);
+  std::vector<VecX> qk, vk, tk;
+  for (const Model& m : alone) {
+    qk.push_back(m.randomConfiguration(rng));
+    vk.push_back(VecX::NullaryExpr(m.nv, [&] { return U(rng); }));
+    tk.push_back(VecX::NullaryExpr(m.nv, [&] { return 10.0 * U(rng); }));
+  }
+  for (std::size_t k = 0; k < alone.size(); ++k) {
+    q.segment(k * nq1, nq1) = qk[k];
+    v.segment(k * nv1, nv1) = vk[k];
+    tau.segment(k * nv1, nv1) = tk[k];
+  }
+  LagrangeDynamics ls(scene);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {  // prescribed DOFs in every human: r_wrist_radial_deviation (universal), r_knee_flexion
+      for (std::size_t k = 0; k < alone.size(); ++k) {
+        ls.prescribeAcceleration(static_cast<int>(k) * nv1 + 20, 0.3);
+        ls.prescribeAcceleration(static_cast<int>(k) * nv1 + 30, -0.2);
+      }
+    }
+    const VecX qdd = ls.forwardDynamics(scene, q, v, tau);
+    for (std::size_t k = 0; k < alone.size(); ++k) {
+      LagrangeDynamics l1(alone[k]);
+      if (pass == 1) {
+        l1.prescribeAcceleration(20, 0.3);
+        l1.prescribeAcceleration(30, -0.2);
+      }
+      const VecX& a1 = l1.forwardDynamics(alone[k], qk[k], vk[k], tk[k]);
+      for (int j = 0; j < nv1; ++j) {
+        EXPECT_EQ(qdd[k * nv1 + j], a1[j]) << "human " << k << " dof " << j << " pass " << pass;
+        EXPECT_EQ(ls.jointTorques()[k * nv1 + j], l1.jointTorques()[j]) << "human " << k << " dof " << j;
+      }
+      for (int b = 0; b < nb1; ++b) {
+        EXPECT_TRUE(ls.jointForces()[k * nb1 + b] == l1.jointForces()[b]) << "human " << k << " body " << b;
+        EXPECT_TRUE(ls.bodyAccelerations()[k * nb1 + b] == l1.bodyAccelerations()[b]) << "human " << k << " body " << b;
+      }
+    }
+  }
+}
+
 // An extra row between two humans couples their trees (Faure's Schur complement spans both).
 TEST(Lagrange, HandsOfTwoHumansJoinedMatchDenseKkt) {
   const Model model = buildScene({HumanParams{}, HumanParams{"female", 40, 1.68, 62, "default"}});
