@@ -36,7 +36,8 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       delta_(N_, Motion::Zero()) {
   full_.resize(N_);
   int largest = 0;
-  for (std::size_t g = 0; g + 1 < data_.groups.size(); ++g) largest = std::max(largest, data_.groups[g + 1] - data_.groups[g]);
+  for (std::size_t g = 0; g + 1 < data_.groups.size(); ++g)
+    largest = std::max(largest, data_.groups[g + 1] - data_.groups[g]);
   group_.resize(largest);
   w_ = &full_;
   for (int i = 0; i < N_; ++i) {

@@ -228,7 +228,8 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau, int b0
       fjoint_[i] = fc;
       continue;
     }
-    const Motion arel = ai - (p < 0 ? spatial(Vec3::Zero(), bw.g) : data_.Xup[i].apply(Eigen::Map<const Vec6>(w.xbAt(p)))) -
+    const Motion arel = ai -
+                        (p < 0 ? spatial(Vec3::Zero(), bw.g) : data_.Xup[i].apply(Eigen::Map<const Vec6>(w.xbAt(p)))) -
                         data_.c[i];
     withJointSize<1, 2, 3, 6>(nvi, [&](auto NV) {
       jointOutputs<decltype(NV)::value>(F_[i], bw.fact, fc, arel, qdd_.data() + iv, fjoint_[i]);
