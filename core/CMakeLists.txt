@@ -4,6 +4,10 @@ file(GLOB_RECURSE ANTHRODYN_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 add_library(anthrodyn_core STATIC ${ANTHRODYN_CORE_SOURCES})
 target_include_directories(anthrodyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(anthrodyn_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+if(NOT EMSCRIPTEN)  # core/parallel/workers.hpp (a WebAssembly build has threads only with -pthread)
+  find_package(Threads REQUIRED)
+  target_link_libraries(anthrodyn_core PUBLIC Threads::Threads)
+endif()
 target_compile_options(anthrodyn_core PRIVATE ${ANTHRODYN_WARNINGS})
 # The headers nearly every core file includes (ANTHRODYN_PCH, top-level CMakeLists.txt).
 set(ANTHRODYN_CORE_PCH_HEADERS

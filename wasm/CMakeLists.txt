@@ -75,6 +75,39 @@ target_link_options(anthrodyn_wasm PRIVATE
   -sINITIAL_MEMORY=33554432
   -sFILESYSTEM=0)
 
+# anthrodyn_wasm_mt (anthrodyn-mt.mjs, .wasm, .worker.js): the same module with threads, for
+# pages served with COOP/COEP (crossOriginIsolated: SharedArrayBuffer). Its own core library
+# compiled with -pthread (shared memory needs every object built with atomics). A step splits
+# the humans over Simulation.setThreads(n) threads (core/parallel/workers.hpp); the
+# threads are Web Workers preloaded when the module starts: the factory's `threadPool` option
+# says how many (web/physics.worker.js passes 2 (n - 1): a scene rebuild briefly holds two
+# simulations' threads). The default module above stays without threads.
+set(ANTHRODYN_WASM_MT_FLAGS ${ANTHRODYN_WASM_FLAGS} -pthread)
+add_library(anthrodyn_core_wasm_mt STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
+target_include_directories(anthrodyn_core_wasm_mt PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(anthrodyn_core_wasm_mt SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
+target_compile_options(anthrodyn_core_wasm_mt PUBLIC ${ANTHRODYN_WASM_MT_FLAGS})
+if(ANTHRODYN_PCH)
+  target_precompile_headers(anthrodyn_core_wasm_mt PRIVATE ${ANTHRODYN_CORE_PCH_HEADERS})
+endif()
+add_executable(anthrodyn_wasm_mt EXCLUDE_FROM_ALL bindings_simulation.cpp bindings_mocap.cpp convert.cpp)
+target_link_libraries(anthrodyn_wasm_mt PRIVATE anthrodyn_core_wasm_mt)
+target_compile_options(anthrodyn_wasm_mt PRIVATE ${ANTHRODYN_WARNINGS})
+set_target_properties(anthrodyn_wasm_mt PROPERTIES OUTPUT_NAME anthrodyn-mt SUFFIX ".mjs")
+target_link_options(anthrodyn_wasm_mt PRIVATE
+  --bind
+  ${ANTHRODYN_WASM_MT_FLAGS}
+  -O3
+  -sMODULARIZE=1
+  -sEXPORT_ES6=1
+  -sEXPORT_NAME=createAnthrodyn
+  -sENVIRONMENT=web,worker
+  -sPTHREAD_POOL_SIZE=Module.threadPool
+  -sALLOW_MEMORY_GROWTH=1
+  -sINITIAL_MEMORY=33554432
+  -sMAXIMUM_MEMORY=2147483648
+  -sFILESYSTEM=0)
+
 # The portable benchmark harness (issue 7; native-bench/portable/bench.cpp, run by
 # scripts/bench.sh): the same core library and flags as the module above (-O3,
 # -fwasm-exceptions, no pthreads), as a plain Node program (ENVIRONMENT=node, not

@@ -176,6 +176,11 @@ class WasmSimulation {
   std::string integrator() const { return integratorName(sim().integrator()); }
   void setTimeStep(const val& dt) { guarded([&] { sim().setTimeStep(checkedNumber(dt, "dt")); }); }
   double timeStep() const { return sim().timeStep(); }
+  /// Threads of a step (Simulator::setThreads): more than 1 only in the threaded module
+  /// (anthrodyn-mt, a page served with COOP/COEP), up to its preloaded pool + 1.
+  void setThreads(const val& n) { guarded([&] { sim().setThreads(checkedInteger(n, 1, 64, "threads")); }); }
+  int threads() const { return sim().threads(); }
+  static bool threadsAvailable() { return Workers::available(); }
   void setGravity(const val& g) { guarded([&] { sim().setGravity(checkedVec3(g, "gravity")); }); }
   /// The ground half-space on or off (core/contact/ground.hpp; a new scene has it on, the
   /// weightless presets off); its other settings stay.
@@ -576,6 +581,9 @@ EMSCRIPTEN_BINDINGS(anthrodyn_simulation) {
       .function("integrator", &WasmSimulation::integrator)
       .function("setTimeStep", &WasmSimulation::setTimeStep)
       .function("timeStep", &WasmSimulation::timeStep)
+      .function("setThreads", &WasmSimulation::setThreads)
+      .function("threads", &WasmSimulation::threads)
+      .class_function("threadsAvailable", &WasmSimulation::threadsAvailable)
       .function("setGravity", &WasmSimulation::setGravity)
       .function("setGroundEnabled", &WasmSimulation::setGroundEnabled)
       .function("groundEnabled", &WasmSimulation::groundEnabled)

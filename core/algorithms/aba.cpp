@@ -8,8 +8,8 @@ namespace anthrodyn {
 namespace detail {
 
 void abaFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
-                    const ExternalForces* fext, const Motion& a0) {
-  ArticulatedBody* W = data.scratch.data();  // W[i - b]: body i
+                    const ExternalForces* fext, const Motion& a0, int part) {
+  ArticulatedBody* W = data.scratchOf(part);  // W[i - b]: body i
   auto parentOf = [&](int i) -> ArticulatedBody* {
     const int p = model.parent[i];
     return p < 0 ? nullptr : W + (p - b);
@@ -40,28 +40,32 @@ const VecX& aba(const Model& model, Data& data, const VecX& q, const VecX& v, co
                 const ExternalForces* fext) {
   const Motion a0 = gravityOffset(model);
   // Each group of whole trees (one human of a scene) through all three passes before the
-  // next, its per-body state in data.scratch (entry i - b for body i).
-  for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {
-    const int b = data.groups[g], e = data.groups[g + 1];
-    ArticulatedBody* W = data.scratch.data();  // W[i - b]: body i
-    detail::abaFactorGroup(model, data, b, e, q, v, tau, fext, a0);  // passes 1 and 2
-    // Pass 3 (root to leaves): accelerations. A root's a' = a0 + c (a0 in its frame, from pass 1).
-    for (int i = b; i < e; ++i) {
-      const int p = model.parent[i];
-      const ArticulatedBody* P = p < 0 ? nullptr : W + (p - b);
-      ArticulatedBody& B = W[i - b];
-      detail::startAcceleration(B, P);  // a' = X a_p + c_i
-      const int nv = model.joints[i].nv;
-      double* qddi = data.qdd.data() + model.idx_v[i];
-      if (nv == 0) continue;
-      if (!P && model.joints[i].type == JointType::Free)
-        detail::forwardStepFreeRoot(B, qddi);
-      else if (B.ball)
-        detail::ballForwardStep(B, qddi);
-      else
-        withJointSize<1, 2, 3, 6>(nv, [&](auto N) { detail::forwardStep<decltype(N)::value>(B, qddi); });
+  // next, its per-body state in its thread's scratch (entry i - b for body i); with
+  // data.workers the groups are split into one contiguous range per thread.
+  const int groups = static_cast<int>(data.groups.size()) - 1;
+  forEachPart(data.workers, groups, [&](int g0, int g1, int part) {
+    for (int g = g0; g < g1; ++g) {
+      const int b = data.groups[g], e = data.groups[g + 1];
+      ArticulatedBody* W = data.scratchOf(part);  // W[i - b]: body i
+      detail::abaFactorGroup(model, data, b, e, q, v, tau, fext, a0, part);  // passes 1 and 2
+      // Pass 3 (root to leaves): accelerations. A root's a' = a0 + c (a0 in its frame, from pass 1).
+      for (int i = b; i < e; ++i) {
+        const int p = model.parent[i];
+        const ArticulatedBody* P = p < 0 ? nullptr : W + (p - b);
+        ArticulatedBody& B = W[i - b];
+        detail::startAcceleration(B, P);  // a' = X a_p + c_i
+        const int nv = model.joints[i].nv;
+        double* qddi = data.qdd.data() + model.idx_v[i];
+        if (nv == 0) continue;
+        if (!P && model.joints[i].type == JointType::Free)
+          detail::forwardStepFreeRoot(B, qddi);
+        else if (B.ball)
+          detail::ballForwardStep(B, qddi);
+        else
+          withJointSize<1, 2, 3, 6>(nv, [&](auto N) { detail::forwardStep<decltype(N)::value>(B, qddi); });
+      }
     }
-  }
+  });
   return data.qdd;
 }
 

@@ -46,7 +46,7 @@ namespace detail {
 /// (entry i - b for body i), as aba does before its pass 3. Used by aba and by the O(N)
 /// impulse response of core/contact/delassus.hpp (RBDA sec. 7.3, the same IA, U, D reused).
 void abaFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
-                    const ExternalForces* fext, const Motion& a0);
+                    const ExternalForces* fext, const Motion& a0, int part = 0);
 }  // namespace detail
 
 }  // namespace anthrodyn

@@ -17,8 +17,8 @@ namespace detail {
 
 void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
                        const VecX& qdd_des, const std::vector<char>& prescribed, const ExternalForces* fext,
-                       const Motion& a0) {
-  ArticulatedBody* W = data.scratch.data();
+                       const Motion& a0, int part) {
+  ArticulatedBody* W = data.scratchOf(part);
   auto parentOf = [&](int i) -> ArticulatedBody* {
     const int p = model.parent[i];
     return p < 0 ? nullptr : W + (p - b);
@@ -80,40 +80,43 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
                     const ExternalForces* fext, const Motion& a0) {
   // One group of whole trees at a time through all passes, in each tree's reference frame,
-  // per-body state in data.scratch (entry i - b for body i), as in aba().
-  for (std::size_t g = 0; g + 1 < data.groups.size(); ++g) {
-    const int b = data.groups[g], e = data.groups[g + 1];
-    ArticulatedBody* W = data.scratch.data();
-    auto parentOf = [&](int i) -> ArticulatedBody* {
-      const int p = model.parent[i];
-      return p < 0 ? nullptr : W + (p - b);
-    };
-    detail::hybridFactorGroup(model, data, b, e, q, v, tau, qdd_des, prescribed, fext, a0);  // passes 1 and 2
-    // Pass 3 (root to leaves): accelerations of the force DOFs; then the force across a
-    // joint with prescribed DOFs, f_i = IA_i a_i + pA_i, gives tau_P = S_P^T f_i.
-    for (int i = b; i < e; ++i) {
-      ArticulatedBody& B = W[i - b];
-      const ArticulatedBody* P = parentOf(i);
-      const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
-      detail::startAcceleration(B, P);  // a' = X a_p + c' (a root: a0 in its frame + c')
-      if (!P && B.n == 6 && model.joints[i].type == JointType::Free) {
-        detail::forwardStepFreeRoot(B, ws.qdd.data() + k0);
-      } else if (B.ball && B.n == 3) {
-        detail::ballForwardStep(B, ws.qdd.data() + k0);
-      } else if (B.n > 0) {
-        double qF[6];
-        withJointSize<1, 2, 3, 4, 5, 6>(B.n, [&](auto N) { detail::forwardStep<decltype(N)::value>(B, qF); });
-        for (int k = 0; k < B.n; ++k) ws.qdd[k0 + B.col[k]] = qF[k];
-      }
-      for (int k = 0; k < B.n; ++k) ws.tau[k0 + B.col[k]] = tau[k0 + B.col[k]];
-      for (int k = B.n; k < nvi; ++k) ws.qdd[k0 + B.col[k]] = qdd_des[k0 + B.col[k]];
-      if (B.n < nvi) {
-        Force f;
-        kernels::inertiaApply(B.IA.data(), B.a.data(), B.pA.data(), f.data());  // f_i = IA_i a_i + pA_i
-        for (int k = B.n; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+  // per-body state in its thread's scratch (entry i - b for body i), as in aba().
+  const int groups = static_cast<int>(data.groups.size()) - 1;
+  forEachPart(data.workers, groups, [&](int g0, int g1, int part) {
+    for (int g = g0; g < g1; ++g) {
+      const int b = data.groups[g], e = data.groups[g + 1];
+      ArticulatedBody* W = data.scratchOf(part);
+      auto parentOf = [&](int i) -> ArticulatedBody* {
+        const int p = model.parent[i];
+        return p < 0 ? nullptr : W + (p - b);
+      };
+      detail::hybridFactorGroup(model, data, b, e, q, v, tau, qdd_des, prescribed, fext, a0, part);  // passes 1, 2
+      // Pass 3 (root to leaves): accelerations of the force DOFs; then the force across a
+      // joint with prescribed DOFs, f_i = IA_i a_i + pA_i, gives tau_P = S_P^T f_i.
+      for (int i = b; i < e; ++i) {
+        ArticulatedBody& B = W[i - b];
+        const ArticulatedBody* P = parentOf(i);
+        const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
+        detail::startAcceleration(B, P);  // a' = X a_p + c' (a root: a0 in its frame + c')
+        if (!P && B.n == 6 && model.joints[i].type == JointType::Free) {
+          detail::forwardStepFreeRoot(B, ws.qdd.data() + k0);
+        } else if (B.ball && B.n == 3) {
+          detail::ballForwardStep(B, ws.qdd.data() + k0);
+        } else if (B.n > 0) {
+          double qF[6];
+          withJointSize<1, 2, 3, 4, 5, 6>(B.n, [&](auto N) { detail::forwardStep<decltype(N)::value>(B, qF); });
+          for (int k = 0; k < B.n; ++k) ws.qdd[k0 + B.col[k]] = qF[k];
+        }
+        for (int k = 0; k < B.n; ++k) ws.tau[k0 + B.col[k]] = tau[k0 + B.col[k]];
+        for (int k = B.n; k < nvi; ++k) ws.qdd[k0 + B.col[k]] = qdd_des[k0 + B.col[k]];
+        if (B.n < nvi) {
+          Force f;
+          kernels::inertiaApply(B.IA.data(), B.a.data(), B.pA.data(), f.data());  // f_i = IA_i a_i + pA_i
+          for (int k = B.n; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+        }
       }
     }
-  }
+  });
 }
 
 }  // namespace anthrodyn

@@ -53,7 +53,7 @@ namespace detail {
 /// core/contact/delassus.hpp (the factorisation depends on q and the prescribed set only).
 void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
                        const VecX& qdd_des, const std::vector<char>& prescribed, const ExternalForces* fext,
-                       const Motion& a0);
+                       const Motion& a0, int part = 0);
 }  // namespace detail
 
 }  // namespace anthrodyn

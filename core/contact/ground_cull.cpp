@@ -43,22 +43,26 @@ void GroundCull::reachAll() { std::fill(reached_.begin(), reached_.end(), 1); }
 
 void GroundCull::kinematics(const Model& model, Data& data, const VecX& q, const VecX& v, const Ground& g,
                             bool keep_too) {
-  for (int i = 0; i < model.nbodies(); ++i) {
-    const int p = model.parent[i];
-    bool need;
-    if (p >= 0 && !reached_[p])
-      need = false;  // the whole subtree is clear
-    else if (keep_too && kept_[i])
-      need = true;
-    else if (reach_[i] == -HUGE_VAL)
-      need = false;
-    else if (p < 0 || slides_[i] || reach_[i] == HUGE_VAL)  // its origin is not at Xtree.r
-      need = true;
-    else  // the body origin, placed from the parent (Xj.r = 0): Xtree.r in the parent's coordinates
-      need = !clear(g, data.X0[p].pointInverse(model.Xtree[i].r), reach_[i]);
-    reached_[i] = need;
-    if (need) worldPoseVelocityStep(model, data, i, q, v, world_.data());
-  }
+  // Tree by tree (a body's parent is in its group), the groups split over data.workers.
+  const int groups = static_cast<int>(data.groups.size()) - 1;
+  forEachPart(data.workers, groups, [&](int g0, int g1, int) {
+    for (int i = data.groups[g0]; i < data.groups[g1]; ++i) {
+      const int p = model.parent[i];
+      bool need;
+      if (p >= 0 && !reached_[p])
+        need = false;  // the whole subtree is clear
+      else if (keep_too && kept_[i])
+        need = true;
+      else if (reach_[i] == -HUGE_VAL)
+        need = false;
+      else if (p < 0 || slides_[i] || reach_[i] == HUGE_VAL)  // its origin is not at Xtree.r
+        need = true;
+      else  // the body origin, placed from the parent (Xj.r = 0): Xtree.r in the parent's coordinates
+        need = !clear(g, data.X0[p].pointInverse(model.Xtree[i].r), reach_[i]);
+      reached_[i] = need;
+      if (need) worldPoseVelocityStep(model, data, i, q, v, world_.data());
+    }
+  });
 }
 
 void GroundCull::kinematicsAll(const Model& model, Data& data, const VecX& q, const VecX& v) {

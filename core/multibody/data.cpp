@@ -22,6 +22,7 @@ Data::Data(const Model& model)
   std::size_t largest = 0;
   for (std::size_t g = 0; g + 1 < groups.size(); ++g)
     largest = std::max(largest, static_cast<std::size_t>(groups[g + 1] - groups[g]));
+  scratch_stride = static_cast<int>(largest);
   scratch.resize(largest);
   joint_code.resize(model.nbodies());
   for (int i = 0; i < model.nbodies(); ++i) {
@@ -31,6 +32,11 @@ Data::Data(const Model& model)
     for (int k = 0; k < J.rotationAxes(); ++k) jc.axis[k] = static_cast<signed char>(signedCoordinateAxisCode(J.axes[k]));
     jc.tree_rotation = model.Xtree[i].E != Mat3::Identity();
   }
+}
+
+void Data::useWorkers(Workers* w) {
+  workers = w;
+  scratch.resize(static_cast<std::size_t>(scratch_stride) * (w ? w->threads() : 1));
 }
 
 }  // namespace anthrodyn

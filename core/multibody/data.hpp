@@ -29,6 +29,7 @@
 #include <Eigen/Cholesky>
 
 #include "core/multibody/model.hpp"
+#include "core/parallel/workers.hpp"
 
 namespace anthrodyn {
 
@@ -103,9 +104,18 @@ struct Data {
   /// humans is processed one human at a time with its workspace in cache.
   std::vector<int> groups;
   /// Per-body scratch of aba and hybridDynamics for the group being processed: entry k is
-  /// body groups[g] + k. Sized for the largest group (16 entries, ~24 kB, for a scene of
+  /// body groups[g] + k (with workers: entry k of the block of the thread processing it). Sized for the largest group (16 entries, ~24 kB, for a scene of
   /// humans); its contents after a call are those of the last group and are not an output.
   std::vector<ArticulatedBody> scratch;
+  int scratch_stride = 0;  ///< entries of scratch per thread (the largest group)
+  /// Threads that aba, hybridDynamics and the ground cull split the groups over
+  /// (core/parallel/workers.hpp); nullptr: the calling thread only. Set by useWorkers.
+  Workers* workers = nullptr;
+  /// Split the O(N) recursions' groups over `w` (nullptr: none): scratch holds one block of
+  /// scratch_stride entries per thread. Allocates; `w` must outlive its use here.
+  void useWorkers(Workers* w);
+  /// The scratch block of thread `part` (0: the calling thread's).
+  ArticulatedBody* scratchOf(int part) { return scratch.data() + static_cast<std::size_t>(part) * scratch_stride; }
   std::vector<ArticulatedJointCode> joint_code;  ///< nbodies: from the Model at construction
 
   // ---- centre of mass, momentum, energy (computeMomentum / computeEnergy) ---------

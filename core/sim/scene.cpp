@@ -27,6 +27,7 @@ void carrySettings(const Simulator& from, Simulator& to) {
   to.setGravity(from.model().gravity);
   to.setGround(from.ground());
   to.setContactSettings(from.contactSettings());
+  to.setThreads(from.threads());
 }
 
 /// The human of `from` that new human h comes from, or nullptr (a new human, or a
@@ -183,6 +184,7 @@ void Scene::setHumanCount(int n) {
 
 void Scene::runScenario(const std::string& name) {
   std::unique_ptr<Simulator> sim = makeScenario(name, humanCount(), sim_->algorithm());
+  sim->setThreads(sim_->threads());  // a preset sets the physics, not the machine
   std::vector<HumanRange> rs = humanRanges(sim->model());
   std::vector<HumanParams> hs(rs.size(), HumanParams());  // the presets build default humans
   adopt(std::move(sim), std::move(hs), std::move(rs), name);

@@ -124,6 +124,7 @@ struct Simulator::Impl {
   std::unique_ptr<ReducedStage> red;
   bool dirty = true;  // the lock set or the locked values changed: rebuild before stepping
   std::unique_ptr<HybridWorkspace> lock_ws;  // full-model hybrid workspace for lock impulses
+  std::unique_ptr<Workers> workers;         // setThreads > 1: the threads of red's Data
 
   // ---- outputs ----------------------------------------------------------------------
   mutable StepOutputs out;  // the one lazily filled member: internal forces on first access
@@ -153,6 +154,7 @@ struct Simulator::Impl {
   }
   void rebuild(Algorithm a) {
     red = std::make_unique<ReducedStage>(full, controls.lockedMask(), q, a, shapes, filter.get());
+    red->dynamics.data().useWorkers(workers.get());
     inherit_depths = inherit_depths || !fresh;
     dirty = false;
     out.invalidate();  // the holding torques belong to the lock set
@@ -365,6 +367,14 @@ void Simulator::setAlgorithm(Algorithm a) {
 Algorithm Simulator::algorithm() const { return impl_->alg; }
 void Simulator::setIntegrator(IntegratorType t) { impl_->integ = t; }
 IntegratorType Simulator::integrator() const { return impl_->integ; }
+
+void Simulator::setThreads(int threads) {
+  if (threads == this->threads()) return;
+  std::unique_ptr<Workers> w = threads == 1 ? nullptr : std::make_unique<Workers>(threads);  // (Workers checks the count)
+  impl_->red->dynamics.data().useWorkers(w.get());
+  impl_->workers = std::move(w);
+}
+int Simulator::threads() const { return impl_->workers ? impl_->workers->threads() : 1; }
 
 void Simulator::setTimeStep(double dt) {
   if (!(dt > 0.0 && dt <= 0.1))

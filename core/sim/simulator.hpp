@@ -71,6 +71,12 @@ class Simulator {
   IntegratorType integrator() const;
   void setTimeStep(double dt);  ///< (0, 0.1] s, else std::invalid_argument
   double timeStep() const;
+  /// Threads a step may use (core/parallel/workers.hpp): the O(N) dynamics and the ground
+  /// cull split the scene's humans over them; the results are the same bit for bit. In [1, 64];
+  /// more than 1 needs a build with threads (Workers::available()), else std::invalid_argument.
+  /// Starts or stops threads (allocates; never inside a step). Default 1.
+  void setThreads(int threads);
+  int threads() const;
   void setAccelerationSolver(AccelerationSolver s);
   AccelerationSolver accelerationSolver() const;
   void setGravity(const Vec3& g);
