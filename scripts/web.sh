@@ -32,9 +32,12 @@ build_wasm() {
     emcmake cmake -S . -B build-wasm -DCMAKE_BUILD_TYPE=Release \
       -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
-  cmake --build build-wasm --target anthrodyn_wasm -j"$JOBS"
-  mkdir -p web/wasm
+  cmake --build build-wasm --target anthrodyn_wasm anthrodyn_wasm_mt -j"$JOBS"
+  mkdir -p web/wasm web/public/wasm-mt
   cp build-wasm/wasm/anthrodyn.mjs build-wasm/wasm/anthrodyn.wasm web/wasm/
+  # the threaded module (COOP/COEP pages): copied as is next to the page (vite's public dir),
+  # since its pthread workers import it by its own URL
+  cp build-wasm/wasm/anthrodyn-mt.mjs build-wasm/wasm/anthrodyn-mt.wasm build-wasm/wasm/anthrodyn-mt.worker.js web/public/wasm-mt/
 }
 
 bundle() {
@@ -64,6 +67,8 @@ case "$cmd" in
   wasm) build_wasm ;;
   build) build_wasm; bundle ;;
   serve)
+    # serve --threads: with COOP/COEP headers, so the page runs the threaded module (docs/web.md "Threads")
+    if [ "${2:-}" = "--threads" ]; then export ANTHRODYN_ISOLATED=1; fi
     build_wasm; bundle
     PORT=${PORT:-8080}
     stage "serving dist/ at http://localhost:$PORT/ (Ctrl-C to stop)"

@@ -13,9 +13,32 @@ import { HEADER, MODES } from './protocol.js';
 /// What the mirror takes from every status message (protocol.js).
 const STATUS_FIELDS = ['command', 'playing', 'speed', 'time', 'activeDofs', 'settings', 'scenario'];
 
-/// Start the physics worker (a module worker next to this file).
-export function startPhysics() {
+/// Most threads the physics step is given (more do not pay for 100 humans; docs/web.md "Threads").
+export const MAX_THREADS = 4;
+
+/// Threads for the physics step on this page: 1 (the default module) unless the page is
+/// crossOriginIsolated (served with COOP/COEP: the threaded module can share its memory),
+/// then the cores the browser reports, at most MAX_THREADS; `?threads=N` asks for N (1: the
+/// default module), an N that is not a whole number in [1, 64] gives an error naming it.
+export function physicsThreads(search, isolated, cores) {
+  const asked = new URLSearchParams(search).get('threads');
+  if (asked !== null) {
+    const n = Number(asked);
+    if (!Number.isInteger(n) || n < 1 || n > 64) throw new Error(`?threads=${asked}: must be a whole number in [1, 64]`);
+    if (n > 1 && !isolated)
+      throw new Error(`?threads=${n}: threads need a page served with COOP/COEP headers (crossOriginIsolated); ` +
+        'use scripts/web.sh serve --threads');
+    return n;
+  }
+  return isolated ? Math.max(1, Math.min(cores || 1, MAX_THREADS)) : 1;
+}
+
+/// Start the physics worker (a module worker next to this file). threads > 1: it loads the
+/// threaded module (public/wasm-mt/, copied as is next to the page) instead of the default one.
+export function startPhysics(threads = 1) {
   const worker = new Worker(new URL('./physics.worker.js', import.meta.url), { type: 'module' });
+  const url = threads > 1 ? new URL('wasm-mt/anthrodyn-mt.mjs', document.baseURI).href : null;
+  worker.postMessage({ type: 'module', threads, url });
   return new PhysicsClient(worker);
 }
 

@@ -7,7 +7,7 @@
 // therefore no longer slows the physics down, and a busy physics worker does not delay
 // the page's input handling.
 import * as THREE from 'three';
-import { Frame, startPhysics } from './bridge.js';
+import { Frame, physicsThreads, startPhysics } from './bridge.js';
 import { Viewer } from './viewer.js';
 import { buildControls } from './controls.js';
 import { JointPanel } from './jointpanel.js';
@@ -452,7 +452,8 @@ class App {
     const s = this.state.settings, m = this.bridge.model;
     let text =
       `t = ${f.time.toFixed(3)} s   RTF ${f.rtf.toFixed(2)}×   step ${f.stepUs.toFixed(0)} µs   ` +
-      `DOF ${f.activeDofs}/${m.nv} (${f.prescribedDofs} prescribed)   humans ${m.humans}   ${s.algorithm}/${s.integrator}   dt ${s.dt} s`;
+      `DOF ${f.activeDofs}/${m.nv} (${f.prescribedDofs} prescribed)   humans ${m.humans}   ${s.algorithm}/${s.integrator}   dt ${s.dt} s` +
+      (s.threads > 1 ? `   ${s.threads} threads` : '');
     const g = s.ground;
     if (g && g.enabled) {
       const cs = this.contact.state();
@@ -588,7 +589,8 @@ async function main() {
   window.addEventListener('error', (e) => (app ? app.fail(e.error || e.message) : showError(e.message)));
   window.addEventListener('unhandledrejection', (e) => (app ? app.fail(e.reason) : showError(String(e.reason))));
   try {
-    const bridge = await startPhysics().ready;
+    const threads = physicsThreads(location.search, self.crossOriginIsolated, navigator.hardwareConcurrency);
+    const bridge = await startPhysics(threads).ready;
     app = new App(bridge, dom);
     app.start();
     // wait for the first frame drawn, so the hook reads a drawn scene

@@ -50,12 +50,14 @@ function message(e) {
 
 export class PhysicsHost {
   /// module: the anthrodyn module (createAnthrodyn()); post(msg, transfer): to the page.
-  constructor(module, post, { now = () => performance.now(), wallClock = () => performance.timeOrigin + performance.now() } = {}) {
+  /// threads: of the step (Simulation.setThreads; more than 1 needs the threaded module).
+  constructor(module, post, { now = () => performance.now(), wallClock = () => performance.timeOrigin + performance.now(), threads = 1 } = {}) {
     this.M = module;
     this.post = post;
     this.now = now;
     this.wallClock = wallClock;
     this.sim = new module.Simulation();
+    if (threads !== 1) this.sim.setThreads(threads);
     this.clock = new StepClock();
     this.playing = false;
     this.speed = 1;
@@ -240,6 +242,7 @@ export class PhysicsHost {
         limits: s.limitsEnabled(),
         tracking: s.trackingTimeConstant(),
         solver: s.accelerationSolver(),
+        threads: s.threads(),
         ground: s.ground(), // {enabled, height, normal, friction, restitution}
         contact: s.contactSettings(), // {model, stiffness, exponent, dissipation, ...}
       },

@@ -5,7 +5,10 @@
 //
 //   node tests/web/perf.mjs [--before DIR] [--high] [--humans 1,10,100] [--quick] [--json FILE]
 //                           [--only physics,app,frame,latency] [--scenario NAME]
-//                           [--settle S] [--sampling BYTES]
+//                           [--settle S] [--sampling BYTES] [--threads]
+//
+// --threads: also this build served with COOP/COEP (crossOriginIsolated: the threaded module,
+// as many threads as the browser reports cores, at most 4; web/bridge.js physicsThreads).
 //
 // --settle S: for the per-frame measurement, play S seconds before measuring (default 1): V8
 // optimises the frame code after some hundreds of frames (Sparkplug, then Maglev, TurboFan),
@@ -56,10 +59,10 @@
 //    the next frame, which stepped with it); again with the WebGL draw stubbed out.
 import fs from 'node:fs';
 import { parseArgs } from 'node:util';
-import { heapSplit, start } from './browser/helpers.mjs';
+import { DIST, heapSplit, start } from './browser/helpers.mjs';
 import { serve } from './static-server.mjs';
 
-const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' }, scenario: { type: 'string' }, settle: { type: 'string' }, sampling: { type: 'string' } } });
+const { values: opts } = parseArgs({ options: { quick: { type: 'boolean' }, humans: { type: 'string' }, before: { type: 'string' }, json: { type: 'string' }, high: { type: 'boolean' }, only: { type: 'string' }, scenario: { type: 'string' }, settle: { type: 'string' }, sampling: { type: 'string' }, threads: { type: 'boolean' } } });
 const SCENARIO = opts.scenario ?? null;
 const ONLY = new Set((opts.only ?? 'physics,app,frame,latency').split(','));
 const QUICK = !!opts.quick;
@@ -83,6 +86,10 @@ if (BEFORE) {
   builds.push({ name: 'before', url: server.url, server });
 }
 builds.push({ name: 'after', url: env.url });
+if (opts.threads) {
+  const server = await serve(DIST, { isolated: true });
+  builds.push({ name: 'after (threads)', url: server.url, server });
+}
 if (opts.high) builds.push({ name: 'after (quality=high)', url: `${env.url}?quality=high`, appOnly: true });
 
 /// A fresh page of a build (one page at a time: every open page renders continuously and

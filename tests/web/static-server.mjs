@@ -1,5 +1,7 @@
 // A minimal static file server for the browser tests: serves a directory on 127.0.0.1 on
 // a free port, with the .wasm MIME type that WebAssembly.instantiateStreaming needs.
+// isolated: every response with COOP/COEP (the page is crossOriginIsolated: SharedArrayBuffer,
+// the threaded module web/physics.worker.js then loads; docs/web.md "Threads").
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -15,7 +17,12 @@ const TYPES = {
   '.svg': 'image/svg+xml',
 };
 
-export function serve(root) {
+export const ISOLATION_HEADERS = {
+  'cross-origin-opener-policy': 'same-origin',
+  'cross-origin-embedder-policy': 'require-corp',
+};
+
+export function serve(root, { isolated = false } = {}) {
   const base = path.resolve(root);
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://localhost');
@@ -30,7 +37,10 @@ export function serve(root) {
         res.writeHead(404, { 'content-type': 'text/plain' }).end('not found');
         return;
       }
-      res.writeHead(200, { 'content-type': TYPES[path.extname(file)] || 'application/octet-stream' });
+      res.writeHead(200, {
+        'content-type': TYPES[path.extname(file)] || 'application/octet-stream',
+        ...(isolated ? ISOLATION_HEADERS : {}),
+      });
       res.end(data);
     });
   });

@@ -13,10 +13,11 @@ export const DIST = path.join(ROOT, 'dist');
 export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 
 /// Start the server and the browser; returns {browser, url, close()}. args: more Chromium flags.
-export async function start({ args = [] } = {}) {
+/// isolated: serve with COOP/COEP (the threaded module; static-server.mjs).
+export async function start({ args = [], isolated = false } = {}) {
   if (!fs.existsSync(path.join(DIST, 'index.html')))
     throw new Error(`no ${DIST}/index.html: run scripts/web.sh build first`);
-  const server = await serve(DIST);
+  const server = await serve(DIST, { isolated });
   const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'anthrodyn-chromium-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: CHROMIUM,
