@@ -813,3 +813,47 @@ TEST(ContactPhysics, HundredHumansDroppedInAHeap) {
 }
 
 }  // namespace
+
+TEST(ContactStage, FootLoadsOfManyHumansAreEachFootsOwnContacts) {
+  // Three humans standing, one lifted clear: every foot's load is the sum over the contacts on
+  // that foot's body (taken here from contacts()), its centre of pressure their f_n-weighted
+  // mean; the lifted human's feet carry nothing and report the point closest to the ground.
+  auto sim = makeScenario("stand", 3);
+  VecX q = sim->q();
+  const int root2 = sim->model().idx_q[sim->model().bodyIndex("h2/pelvis")];
+  q[root2 + 2] += 0.5;  // h2 0.5 m up
+  sim->setState(q, sim->v());
+  sim->step(20);
+  const std::vector<FootLoad>& feet = sim->footLoads();
+  ASSERT_EQ(feet.size(), 6u);
+  int loaded = 0;
+  for (const FootLoad& f : feet) {
+    Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
+    double fn = 0.0;
+    int n = 0;
+    for (int k = 0; k < sim->contactCount(); ++k) {
+      const Contact& c = sim->contacts()[k];
+      if (c.other >= 0 || c.body != f.body) continue;
+      force += c.force();
+      moment += c.normal_force * c.point;
+      fn += c.normal_force;
+      ++n;
+    }
+    const std::string name = sim->model().body_names[f.body];
+    EXPECT_EQ(f.contacts, n) << name;
+    EXPECT_LT((f.force - force).norm(), 1e-12 * (1.0 + force.norm())) << name;
+    if (fn > 0.0) {
+      ++loaded;
+      EXPECT_LT((f.cop.head<2>() - (moment / fn).head<2>()).norm(), 1e-12) << name;
+      EXPECT_EQ(name.rfind("h2/", 0), std::string::npos) << "the lifted human's foot " << name << " is loaded";
+    } else {
+      EXPECT_EQ(name.rfind("h2/", 0), 0u) << name << " carries nothing";
+      // its own foot's point: below that foot's origin, not another foot's
+      Data d(sim->model());
+      forwardKinematics(sim->model(), d, sim->q());
+      EXPECT_LT((f.cop.head<2>() - d.X0[f.body].r.head<2>()).norm(), 0.15) << name;
+    }
+    EXPECT_NEAR(sim->ground().distance(f.cop), 0.0, 1e-12) << name;
+  }
+  EXPECT_EQ(loaded, 4);
+}

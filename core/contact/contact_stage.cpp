@@ -33,6 +33,8 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     f.body = b;
     feet_.push_back(f);
   }
+  foot_fn_.assign(feet_.size(), 0.0);
+  foot_best_.assign(feet_.size(), 0.0);
   // The ground shapes' bounding spheres on the reduced bodies; the feet are kept (footLoads).
   std::vector<int> body;
   std::vector<Vec3> centre;
@@ -172,36 +174,46 @@ void ContactStage::forces(const Data& data, const Ground& g, const ContactSettin
 }
 
 void ContactStage::footLoads(const Ground& g) {
-  for (FootLoad& f : feet_) {
-    f.force.setZero();
-    f.cop.setZero();
-    f.contacts = 0;
+  // One pass over the contacts and one over the ground shapes, each to its foot through
+  // foot_of_body_ (O(contacts + shapes), not O(feet x contacts): a scene of 100 humans has
+  // 200 feet); per foot the sums run in contact order, as before.
+  for (size_t f = 0; f < feet_.size(); ++f) {
+    feet_[f].force.setZero();
+    feet_[f].cop.setZero();
+    feet_[f].contacts = 0;
+    foot_fn_[f] = 0.0;
   }
-  for (FootLoad& f : feet_) {
-    double fn = 0.0;
-    for (int k = 0; k < recorded_count_; ++k) {
-      const Contact& c = recorded_[k];
-      if (c.other >= 0 || c.body != f.body) continue;
-      f.force += c.force();
-      f.cop += c.normal_force * c.point;
-      fn += c.normal_force;
-      ++f.contacts;
-    }
-    if (fn > 0.0) {
-      f.cop /= fn;
-    } else {  // unloaded: the foot's ground shape closest to the ground
-      double best = HUGE_VAL;
-      for (int k : ground_shapes_) {
-        if (shapes_->shapes[k].body != f.body) continue;
-        const ContactGeometry c = shapeGroundContact(world_[k], g);
-        if (-c.depth < best) {
-          best = -c.depth;
-          f.cop = c.point;
-        }
+  for (int k = 0; k < recorded_count_; ++k) {
+    const Contact& c = recorded_[k];
+    const int fi = c.other >= 0 ? -1 : foot_of_body_[c.body];
+    if (fi < 0) continue;
+    FootLoad& f = feet_[fi];
+    f.force += c.force();
+    f.cop += c.normal_force * c.point;
+    foot_fn_[fi] += c.normal_force;
+    ++f.contacts;
+  }
+  // unloaded: the foot's ground shape closest to the ground (foot_best_: its height so far)
+  bool unloaded = false;
+  for (size_t f = 0; f < feet_.size(); ++f) {
+    if (foot_fn_[f] > 0.0)
+      feet_[f].cop /= foot_fn_[f];
+    else
+      unloaded = true;
+    foot_best_[f] = HUGE_VAL;
+  }
+  if (unloaded) {
+    for (int k : ground_shapes_) {
+      const int fi = foot_of_body_[shapes_->shapes[k].body];
+      if (fi < 0 || foot_fn_[fi] > 0.0) continue;
+      const ContactGeometry c = shapeGroundContact(world_[k], g);
+      if (-c.depth < foot_best_[fi]) {
+        foot_best_[fi] = -c.depth;
+        feet_[fi].cop = c.point;
       }
     }
-    f.cop -= g.distance(f.cop) * g.normal;  // onto the ground plane
   }
+  for (FootLoad& f : feet_) f.cop -= g.distance(f.cop) * g.normal;  // onto the ground plane
 }
 
 int ContactStage::collide(const Data& data, const Ground& ground, const ContactSettings& s, std::vector<Contact>& out,

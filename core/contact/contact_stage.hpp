@@ -147,6 +147,7 @@ class ContactStage {
   int recorded_count_ = 0;
   std::vector<FootLoad> feet_;
   std::vector<int> foot_of_body_;   ///< full nbodies: index into feet_, -1
+  std::vector<double> foot_fn_, foot_best_;  ///< per foot: footLoads' normal-force sum, lowest shape
 };
 
 }  // namespace anthrodyn
