@@ -153,6 +153,8 @@ export interface FootLoad {
 }
 
 export class Simulation {
+  /** Does this module have threads? (true only for anthrodyn-mt.mjs) */
+  static threadsAvailable(): boolean;
   /** One default human (male, 30 y, 1.75 m, 75 kg) standing at the origin; ABA, RK4, dt = 1 ms. */
   constructor();
   delete(): void;
@@ -220,6 +222,10 @@ export class Simulation {
   /** (0, 0.1] s */
   setTimeStep(dt: number): void;
   timeStep(): number;
+  /** Threads of a step, in [1, 64] (core Simulator::setThreads; same results bit for bit). More
+   *  than 1 only in the threaded module (anthrodyn-mt.mjs), at most its threadPool + 1. */
+  setThreads(n: number): void;
+  threads(): number;
   setGravity(g: Vec3Like): void;
   /** The ground half-space on/off (a new scene has it on; the weightless presets off). */
   setGroundEnabled(on: boolean): void;
@@ -391,6 +397,9 @@ export interface AnthrodynModule {
 export interface ModuleOptions {
   /** the .wasm bytes (required in Node) */
   wasmBinary?: ArrayBuffer | Uint8Array;
+  /** anthrodyn-mt.mjs only (required there): Web Workers to preload for threads; setThreads(n)
+   *  needs n - 1 idle ones (web/physics.worker.js passes 2 (n - 1)) */
+  threadPool?: number;
   locateFile?: (path: string, prefix: string) => string;
 }
 

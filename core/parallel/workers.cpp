@@ -1,5 +1,6 @@
 #include "core/parallel/workers.hpp"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -14,9 +15,11 @@ EM_JS(int, anthrodyn_idle_pool_workers, (), { return PThread.unusedWorkers.lengt
 namespace anthrodyn {
 
 namespace {
-/// Polls of the start signal before a helper sleeps (~tens of microseconds): a step's next
-/// task comes sooner than a sleeping thread wakes.
-constexpr int kSpins = 20000;
+/// How long a helper polls for the next task before it sleeps: between two tasks of a step
+/// (the step's serial part: ~0.1-0.5 ms at 100 humans) a sleeping helper would have to be
+/// woken, which can take longer than a part; a helper that misses its part only idles (the
+/// caller runs it).
+constexpr std::chrono::microseconds kSpinTime{2000};
 constexpr int kYieldEvery = 256;  ///< polls between yields of the core to other runnable threads
 
 inline void pause() {
@@ -85,9 +88,13 @@ void Workers::helper() {
   unsigned seen = 0;
   for (;;) {
     unsigned g = generation_.load(std::memory_order_acquire);
-    for (int k = 1; g == seen && k < kSpins; ++k) {
+    const auto until = std::chrono::steady_clock::now() + kSpinTime;
+    for (int k = 1; g == seen; ++k) {
       pause();
-      if (k % kYieldEvery == 0) std::this_thread::yield();
+      if (k % kYieldEvery == 0) {
+        std::this_thread::yield();
+        if (std::chrono::steady_clock::now() > until) break;
+      }
       g = generation_.load(std::memory_order_acquire);
     }
     if (g == seen) {
