@@ -3,6 +3,8 @@
 // stage's contacts and forces bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <random>
 
@@ -169,7 +171,8 @@ TEST(ContactCull, CulledStageGivesTheUnculledContactsAndForces) {
     for (int b = 0; b < r.model.nbodies(); ++b)
       ASSERT_TRUE((fc[b].array() == fu[b].array()).all()) << "trial " << trial << " body " << b;
     if (!record) continue;
-    // the reference: every ground shape, exact, in shape order (the stage's order)
+    // the reference: every ground shape, exact, in the stage's order (by reduced body, a body's
+    // shapes in shape order)
     forwardKinematics(r.model, d, q, v);
     std::vector<std::pair<int, ContactGeometry>> ref;
     for (int k = 0; k < static_cast<int>(h.shapes.shapes.size()); ++k) {
@@ -182,6 +185,9 @@ TEST(ContactCull, CulledStageGivesTheUnculledContactsAndForces) {
       w.a = sh.semi_axes;
       ref.push_back({k, shapeGroundContact(w, g)});
     }
+    std::stable_sort(ref.begin(), ref.end(), [&](const auto& a, const auto& b) {
+      return r.body[h.shapes.shapes[a.first].body] < r.body[h.shapes.shapes[b.first].body];
+    });
     int n = 0;
     for (const auto& [k, c] : ref) {
       if (!(c.depth > 0.0)) continue;

@@ -1,10 +1,11 @@
 // Workers (core/parallel/workers.hpp) and the Simulator's threads (Simulator::setThreads):
 // every part runs once per task, the ranges of forEachPart cover [0, n) once, and a
 // threaded step gives the single-threaded step's state and torques bit for bit (the groups
-// are independent; each thread has its own scratch), without allocating.
+// are independent; each thread has its own scratch) and the same contacts, without allocating.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <tuple>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "core/sim/scenarios.hpp"
 #include "core/sim/scene.hpp"
 #include "tests/alloc_counter.hpp"
+#include "tests/lying_heap.hpp"
 
 namespace anthrodyn {
 namespace {
@@ -89,12 +91,23 @@ TEST(Workers, HelpersTakePartsWhileTheCallerIsBusy) {
 /// state after `steps` steps of scenario `name` with K humans on `threads` threads
 struct StepResult {
   VecX q, v, tau, qdd;
+  std::vector<double> contacts;  ///< the recorded contacts: body, other, point, normal force, friction
 };
+std::vector<double> contactList(const Simulator& sim) {
+  std::vector<double> c;
+  for (int k = 0; k < sim.contactCount(); ++k) {
+    const Contact& x = sim.contacts()[k];
+    c.insert(c.end(), {double(x.body), double(x.other), x.point.x(), x.point.y(), x.point.z(), x.normal_force,
+                       x.friction.x(), x.friction.y(), x.friction.z()});
+  }
+  for (const FootLoad& f : sim.footLoads()) c.insert(c.end(), {f.force.x(), f.force.y(), f.force.z(), f.cop.x(), f.cop.y()});
+  return c;
+}
 StepResult run(const std::string& name, int K, Algorithm alg, int threads, int steps) {
   auto sim = makeScenario(name, K, alg);
   sim->setThreads(threads);
   sim->step(steps);
-  return {sim->q(), sim->v(), sim->jointTorques(), sim->acceleration()};
+  return {sim->q(), sim->v(), sim->jointTorques(), sim->acceleration(), contactList(*sim)};
 }
 
 void expectSameBits(const StepResult& a, const StepResult& b, const std::string& what) {
@@ -103,6 +116,8 @@ void expectSameBits(const StepResult& a, const StepResult& b, const std::string&
   for (int k = 0; k < a.v.size(); ++k) ASSERT_EQ(a.v[k], b.v[k]) << what << ": v[" << k << "]";
   for (int k = 0; k < a.tau.size(); ++k) ASSERT_EQ(a.tau[k], b.tau[k]) << what << ": tau[" << k << "]";
   for (int k = 0; k < a.qdd.size(); ++k) ASSERT_EQ(a.qdd[k], b.qdd[k]) << what << ": qdd[" << k << "]";
+  ASSERT_EQ(a.contacts.size(), b.contacts.size()) << what << ": contacts";
+  for (size_t k = 0; k < a.contacts.size(); ++k) ASSERT_EQ(a.contacts[k], b.contacts[k]) << what << ": contact entry " << k;
 }
 
 TEST(SimulatorThreads, ThreadedStepsAreBitIdentical) {
@@ -113,6 +128,25 @@ TEST(SimulatorThreads, ThreadedStepsAreBitIdentical) {
     const StepResult one = run(name, 5, Algorithm::ABA, 1, 400);
     for (int threads : {2, 3}) expectSameBits(one, run(name, 5, Algorithm::ABA, threads, 400), std::string(name) + " threads " + std::to_string(threads));
   }
+}
+
+TEST(SimulatorThreads, HeapWithBodyContactsIsBitIdentical) {
+  // 6 humans in crossed layers falling onto the ground and each other (body collision: the
+  // segment pairs stay on the caller, the ground contacts go by group): 800 steps of 0.5 ms.
+  auto runHeap = [](int threads) {
+    auto sim = test::lyingHeap(6, 2, true, IntegratorType::SemiImplicitEuler);
+    sim->setThreads(threads);
+    sim->step(800);
+    int ground = 0, segments = 0;
+    for (int k = 0; k < sim->contactCount(); ++k) ++(sim->contacts()[k].other >= 0 ? segments : ground);
+    return std::make_tuple(StepResult{sim->q(), sim->v(), sim->jointTorques(), sim->acceleration(), contactList(*sim)}, ground, segments);
+  };
+  const auto one = runHeap(1), two = runHeap(2);
+  EXPECT_GT(std::get<1>(one), 0) << "the heap should be touching the ground";
+  EXPECT_GT(std::get<2>(one), 0) << "and itself";
+  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+  EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+  expectSameBits(std::get<0>(one), std::get<0>(two), "heap threads 2");
 }
 
 TEST(SimulatorThreads, SurviveRebuildsAndSceneChanges) {
@@ -127,8 +161,8 @@ TEST(SimulatorThreads, SurviveRebuildsAndSceneChanges) {
   ref->step(10);
   ref->setControl(ref->dofIndex("h2/r_knee_flexion"), ControlMode::Locked);
   ref->step(10);
-  expectSameBits({ref->q(), ref->v(), ref->jointTorques(), ref->acceleration()},
-                 {sim->q(), sim->v(), sim->jointTorques(), sim->acceleration()}, "after a lock");
+  expectSameBits({ref->q(), ref->v(), ref->jointTorques(), ref->acceleration(), contactList(*ref)},
+                 {sim->q(), sim->v(), sim->jointTorques(), sim->acceleration(), contactList(*sim)}, "after a lock");
 
   Scene scene;
   scene.simulator().setThreads(3);

@@ -22,6 +22,8 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     if (s.ground) ground_shapes_.push_back(static_cast<int>(k));
     if (s.segments) segment_shapes_.push_back(static_cast<int>(k));
   }
+  std::stable_sort(ground_shapes_.begin(), ground_shapes_.end(),
+                   [&](int a, int b) { return placed_[a].rbody < placed_[b].rbody; });  // body order
   boxes_.resize(segment_shapes_.size());
   const int max_pairs = kPairsPerShape * static_cast<int>(segment_shapes_.size());
   broad_ = SweepAndPrune(static_cast<int>(segment_shapes_.size()), max_pairs);
@@ -50,6 +52,16 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     if (p.foot) keep[p.rbody] = 1;
   }
   cull_ = GroundCull(r.model, body, centre, radius, keep);
+  // The ground shapes of each group of trees, for groundContactsByGroup: a contiguous run of
+  // ground_shapes_ (in body order; the human scenes list the foot spheres after the segments).
+  const std::vector<int> groups = treeGroups(r.model);
+  group_shape_.resize(groups.size());
+  size_t i = 0;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    while (i < ground_shapes_.size() && placed_[ground_shapes_[i]].rbody < groups[g]) ++i;
+    group_shape_[g] = static_cast<int>(i);
+  }
+  group_shape_.back() = static_cast<int>(ground_shapes_.size());
 }
 
 bool ContactStage::active(const Ground& g, const ContactSettings& s) const {
@@ -89,8 +101,9 @@ void ContactStage::placeShapes(const Data& data) {
 }
 
 int ContactStage::groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed,
-                                 bool record) {
-  for (int k : ground_shapes_) {
+                                 bool record, int s0, int s1) {
+  for (int i = s0; i < s1; ++i) {
+    const int k = ground_shapes_[i];
     const Placed& p = placed_[k];
     if (!cull_.reached(p.rbody)) continue;  // its body's subtree is clear of the ground
     const Vec3 centre = placed ? world_[k].c : data.X0[p.rbody].pointInverse(p.center);
@@ -146,8 +159,8 @@ Vec3 ContactStage::pointVelocity(int rbody, const Vec3& p) const {
 }
 
 void ContactStage::forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out,
-                          int n, ExternalForces& fext, bool record) const {
-  for (int k = 0; k < n; ++k) {
+                          int k0, int k1, ExternalForces& fext, bool record) const {
+  for (int k = k0; k < k1; ++k) {
     Contact& c = out[k];
     const int ra = placed_[c.shape].rbody;
     const Vec3 pa = data.X0[ra].point(c.point);  // the contact point in A's (reduced) body
@@ -221,7 +234,7 @@ int ContactStage::collide(const Data& data, const Ground& ground, const ContactS
   const bool segments = segmentsOn(s);
   if (segments) placeShapes(data);  // the broad phase boxes every segment shape
   int n = 0;
-  if (ground.enabled) n = groundContacts(data, ground, out, n, segments, record);
+  if (ground.enabled) n = groundContacts(data, ground, out, n, segments, record, 0, groundShapeCount());
   return segmentContacts(s, out, n);
 }
 
@@ -235,11 +248,44 @@ int ContactStage::detect(const Data& data, const Ground& ground, const ContactSe
   return recorded_count_;
 }
 
+int ContactStage::groundContactsByGroup(const Data& data, const Ground& g, const ContactSettings& s,
+                                        std::vector<Contact>& out, bool placed, ExternalForces& fext, bool record) {
+  // A group's contacts touch only its own bodies (fext entries, world shapes, cull flags), so
+  // the parts share nothing; each writes from slot group_shape_[g0] (at most one contact per
+  // ground shape), then the parts' runs are moved together in order.
+  const int groups = static_cast<int>(group_shape_.size()) - 1;
+  int parts = 0;
+  forEachPart(data.workers, groups, [&](int g0, int g1, int part) {
+    const int k0 = group_shape_[g0];
+    const int k1 = groundContacts(data, g, out, k0, placed, record, k0, group_shape_[g1]);
+    forces(data, g, s, out, k0, k1, fext, record);
+    part_start_[part] = k0;
+    part_count_[part] = k1 - k0;
+    if (g1 == groups) parts = part + 1;  // (the last part knows the count)
+  });
+  int n = 0;
+  for (int p = 0; p < parts; ++p) {
+    if (part_start_[p] != n) std::copy(out.begin() + part_start_[p], out.begin() + part_start_[p] + part_count_[p], out.begin() + n);
+    n += part_count_[p];
+  }
+  return n;
+}
+
 void ContactStage::apply(const Data& data, const Ground& ground, const ContactSettings& s, ExternalForces& fext,
                          bool record) {
   std::vector<Contact>& out = record ? recorded_ : scratch_;
-  const int n = collide(data, ground, s, out, record);
-  forces(data, ground, s, out, n, fext, record);
+  const bool segments = segmentsOn(s);
+  int n = 0;
+  if (ground.enabled) {
+    if (segments) placeShapes(data);  // the broad phase boxes every segment shape
+    n = groundContactsByGroup(data, ground, s, out, segments, fext, record);
+    const int m = segmentContacts(s, out, n);
+    forces(data, ground, s, out, n, m, fext, record);
+    n = m;
+  } else {
+    n = collide(data, ground, s, out, record);
+    forces(data, ground, s, out, 0, n, fext, record);
+  }
   if (record) {
     recorded_count_ = n;
     footLoads(ground);

@@ -126,11 +126,19 @@ class ContactStage {
   void placeShapes(const Data& data);
   void placeShape(const Data& data, int k, const Vec3& centre);
   int collide(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, bool record);
-  int groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed, bool record);
+  /// Ground contacts of the ground shapes ground_shapes_[s0, s1) into out[n..]; returns the new n.
+  int groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed, bool record,
+                     int s0, int s1);
+  /// The ground contacts and their forces group by group, the groups split over data.workers
+  /// (each part's contacts first into out from its first ground shape's index, then moved
+  /// together: the same contacts in the same order as groundContacts + forces); returns n.
+  int groundContactsByGroup(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out,
+                            bool placed, ExternalForces& fext, bool record);
   int segmentContacts(const ContactSettings& s, std::vector<Contact>& out, int n);
   /// The world velocity of the point p (world) moving with reduced body rbody (kinematics()).
   Vec3 pointVelocity(int rbody, const Vec3& p) const;
-  void forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, int n,
+  /// The compliant forces of the contacts out[k0, k1), added to fext.
+  void forces(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, int k0, int k1,
               ExternalForces& fext, bool record) const;
   void footLoads(const Ground& g);
 
@@ -140,6 +148,8 @@ class ContactStage {
   std::vector<Placed> placed_;      ///< per shape
   GroundCull cull_;                 ///< over the reduced model's ground shapes
   std::vector<WorldShape> world_;   ///< per shape, this evaluation
+  /// The ground shapes in the order of their reduced bodies (a body's in shape order): the
+  /// order of the ground contacts. The segment shapes in shape order.
   std::vector<int> ground_shapes_, segment_shapes_;
   std::vector<Aabb> boxes_;         ///< per segment shape
   SweepAndPrune broad_;
@@ -148,6 +158,11 @@ class ContactStage {
   std::vector<FootLoad> feet_;
   std::vector<int> foot_of_body_;   ///< full nbodies: index into feet_, -1
   std::vector<double> foot_fn_, foot_best_;  ///< per foot: footLoads' normal-force sum, lowest shape
+  /// Per group of the reduced model's trees (treeGroups) + 1: the first index of its shapes in
+  /// ground_shapes_ (which is in the order of the shapes' reduced bodies).
+  std::vector<int> group_shape_;
+  static constexpr int kMaxParts = 64;  ///< (Workers' most threads)
+  int part_start_[kMaxParts] = {}, part_count_[kMaxParts] = {};  ///< groundContactsByGroup's parts
 };
 
 }  // namespace anthrodyn
