@@ -4,6 +4,7 @@
 #   scripts/web.sh            build the wasm module (build-wasm/) and bundle the app (dist/)
 #   scripts/web.sh wasm       only the wasm module, copied to web/wasm/ for the app
 #   scripts/web.sh serve      build, then serve dist/ on localhost and print the URL
+#   scripts/web.sh serve --threads   the same with COOP/COEP headers: the threaded module
 #   scripts/web.sh dev        build the wasm, then the vite dev server (live reload) on web/
 #   scripts/web.sh test       build, build the native reference, check the wasm SIMD kernels,
 #                             run the Node and browser tests
@@ -32,7 +33,10 @@ build_wasm() {
     emcmake cmake -S . -B build-wasm -DCMAKE_BUILD_TYPE=Release \
       -DEigen3_DIR=/usr/share/eigen3/cmake -Dnlohmann_json_DIR="$json_dir" >/dev/null
   fi
-  cmake --build build-wasm --target anthrodyn_wasm anthrodyn_wasm_mt -j"$JOBS"
+  cmake --build build-wasm --target anthrodyn_wasm -j"$JOBS"
+  # (its own call: in a build tree configured before the target existed, the first call
+  # regenerates the Makefiles and only then knows it)
+  cmake --build build-wasm --target anthrodyn_wasm_mt -j"$JOBS"
   mkdir -p web/wasm web/public/wasm-mt
   cp build-wasm/wasm/anthrodyn.mjs build-wasm/wasm/anthrodyn.wasm web/wasm/
   # the threaded module (COOP/COEP pages): copied as is next to the page (vite's public dir),
