@@ -48,32 +48,34 @@ foreach(_dir IN LISTS _json_inc)
   endif()
 endforeach()
 
-add_library(anthrodyn_core_wasm STATIC ${ANTHRODYN_WASM_CORE_SOURCES})
-target_include_directories(anthrodyn_core_wasm PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(anthrodyn_core_wasm SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
-target_compile_options(anthrodyn_core_wasm PUBLIC ${ANTHRODYN_WASM_FLAGS})
-if(ANTHRODYN_PCH)
-  target_precompile_headers(anthrodyn_core_wasm PRIVATE ${ANTHRODYN_CORE_PCH_HEADERS})
-endif()
+# The core as a library of its own for one set of compile flags (PUBLIC: what links it
+# compiles with them too). Extra arguments: add_library options (EXCLUDE_FROM_ALL).
+function(anthrodyn_wasm_core name flags)
+  add_library(${name} STATIC ${ARGN} ${ANTHRODYN_WASM_CORE_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
+  target_compile_options(${name} PUBLIC ${flags})
+  if(ANTHRODYN_PCH)
+    target_precompile_headers(${name} PRIVATE ${ANTHRODYN_CORE_PCH_HEADERS})
+  endif()
+endfunction()
 
-add_executable(anthrodyn_wasm bindings_simulation.cpp bindings_mocap.cpp convert.cpp)
-target_link_libraries(anthrodyn_wasm PRIVATE anthrodyn_core_wasm)
-target_compile_options(anthrodyn_wasm PRIVATE ${ANTHRODYN_WARNINGS})
-set_target_properties(anthrodyn_wasm PROPERTIES OUTPUT_NAME anthrodyn SUFFIX ".mjs")
-# ES module factory; no pthreads (the page needs no COOP/COEP headers). ENVIRONMENT=web:
+# The module (ES module factory createAnthrodyn) over a core library: file `output`.mjs/.wasm,
+# linked with `flags` and the extra link options after them.
+function(anthrodyn_wasm_module name core output flags)
+  add_executable(${name} bindings_simulation.cpp bindings_mocap.cpp convert.cpp)
+  target_link_libraries(${name} PRIVATE ${core})
+  target_compile_options(${name} PRIVATE ${ANTHRODYN_WARNINGS})
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME ${output} SUFFIX ".mjs")
+  target_link_options(${name} PRIVATE --bind ${flags} -O3 -sMODULARIZE=1 -sEXPORT_ES6=1
+    -sEXPORT_NAME=createAnthrodyn -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=33554432 -sFILESYSTEM=0 ${ARGN})
+endfunction()
+
+# The default module: no pthreads (the page needs no COOP/COEP headers). ENVIRONMENT=web:
 # Emscripten 3.1.6's Node code path uses __dirname, which ES modules lack, so Node callers
 # pass `wasmBinary` (read with fs) to the factory instead (see tests/web/node/).
-target_link_options(anthrodyn_wasm PRIVATE
-  --bind
-  ${ANTHRODYN_WASM_FLAGS}
-  -O3
-  -sMODULARIZE=1
-  -sEXPORT_ES6=1
-  -sEXPORT_NAME=createAnthrodyn
-  -sENVIRONMENT=web
-  -sALLOW_MEMORY_GROWTH=1
-  -sINITIAL_MEMORY=33554432
-  -sFILESYSTEM=0)
+anthrodyn_wasm_core(anthrodyn_core_wasm "${ANTHRODYN_WASM_FLAGS}")
+anthrodyn_wasm_module(anthrodyn_wasm anthrodyn_core_wasm anthrodyn "${ANTHRODYN_WASM_FLAGS}" -sENVIRONMENT=web)
 
 # anthrodyn_wasm_mt (anthrodyn-mt.mjs, .wasm, .worker.js): the same module with threads, for
 # pages served with COOP/COEP (crossOriginIsolated: SharedArrayBuffer). Its own core library
@@ -83,30 +85,10 @@ target_link_options(anthrodyn_wasm PRIVATE
 # says how many (web/physics.worker.js passes 2 (n - 1): a scene rebuild briefly holds two
 # simulations' threads). The default module above stays without threads.
 set(ANTHRODYN_WASM_MT_FLAGS ${ANTHRODYN_WASM_FLAGS} -pthread)
-add_library(anthrodyn_core_wasm_mt STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
-target_include_directories(anthrodyn_core_wasm_mt PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(anthrodyn_core_wasm_mt SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
-target_compile_options(anthrodyn_core_wasm_mt PUBLIC ${ANTHRODYN_WASM_MT_FLAGS})
-if(ANTHRODYN_PCH)
-  target_precompile_headers(anthrodyn_core_wasm_mt PRIVATE ${ANTHRODYN_CORE_PCH_HEADERS})
-endif()
-add_executable(anthrodyn_wasm_mt EXCLUDE_FROM_ALL bindings_simulation.cpp bindings_mocap.cpp convert.cpp)
-target_link_libraries(anthrodyn_wasm_mt PRIVATE anthrodyn_core_wasm_mt)
-target_compile_options(anthrodyn_wasm_mt PRIVATE ${ANTHRODYN_WARNINGS})
-set_target_properties(anthrodyn_wasm_mt PROPERTIES OUTPUT_NAME anthrodyn-mt SUFFIX ".mjs")
-target_link_options(anthrodyn_wasm_mt PRIVATE
-  --bind
-  ${ANTHRODYN_WASM_MT_FLAGS}
-  -O3
-  -sMODULARIZE=1
-  -sEXPORT_ES6=1
-  -sEXPORT_NAME=createAnthrodyn
-  -sENVIRONMENT=web,worker
-  -sPTHREAD_POOL_SIZE=Module.threadPool
-  -sALLOW_MEMORY_GROWTH=1
-  -sINITIAL_MEMORY=33554432
-  -sMAXIMUM_MEMORY=2147483648
-  -sFILESYSTEM=0)
+anthrodyn_wasm_core(anthrodyn_core_wasm_mt "${ANTHRODYN_WASM_MT_FLAGS}" EXCLUDE_FROM_ALL)
+anthrodyn_wasm_module(anthrodyn_wasm_mt anthrodyn_core_wasm_mt anthrodyn-mt "${ANTHRODYN_WASM_MT_FLAGS}"
+  -sENVIRONMENT=web,worker -sPTHREAD_POOL_SIZE=Module.threadPool -sMAXIMUM_MEMORY=2147483648)
+set_target_properties(anthrodyn_wasm_mt PROPERTIES EXCLUDE_FROM_ALL ON)
 
 # The portable benchmark harness (issue 7; native-bench/portable/bench.cpp, run by
 # scripts/bench.sh): the same core library and flags as the module above (-O3,
@@ -131,10 +113,7 @@ target_link_options(anthrodyn_portable_bench PRIVATE ${_bench_link_flags})
 
 set(_bench_scalar_link_flags ${_bench_link_flags})
 list(REMOVE_ITEM _bench_scalar_link_flags -msimd128)
-add_library(anthrodyn_core_wasm_scalar STATIC EXCLUDE_FROM_ALL ${ANTHRODYN_WASM_CORE_SOURCES})
-target_include_directories(anthrodyn_core_wasm_scalar PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(anthrodyn_core_wasm_scalar SYSTEM PUBLIC ${_eigen_inc} ${_json_shim})
-target_compile_options(anthrodyn_core_wasm_scalar PUBLIC ${ANTHRODYN_WASM_BASE_FLAGS})
+anthrodyn_wasm_core(anthrodyn_core_wasm_scalar "${ANTHRODYN_WASM_BASE_FLAGS}" EXCLUDE_FROM_ALL)
 add_executable(anthrodyn_portable_bench_scalar EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
 target_link_libraries(anthrodyn_portable_bench_scalar PRIVATE anthrodyn_core_wasm_scalar)
 target_compile_options(anthrodyn_portable_bench_scalar PRIVATE ${ANTHRODYN_WARNINGS})

@@ -21,16 +21,10 @@
 
 #include <Eigen/Core>
 
+#include "core/algorithms/kernel_types.hpp"
 #include "core/spatial/spatial.hpp"
 
 namespace anthrodyn::kernels {
-
-template <int N>
-using Mat6N = Eigen::Matrix<double, 6, N>;
-template <int N>
-using MatNN = Eigen::Matrix<double, N, N>;
-template <int N>
-using VecN = Eigen::Matrix<double, N, 1>;
 
 namespace scalar {
 

@@ -28,8 +28,8 @@ template <int ma>
 void rotationalJointPivot(const Mat3& Ainv, const Mat3& W, const Mat3& Sl, const MatS& C, const Transform* X,
                           Mat6& Ninv, Mat6* Dp) {
   Ninv.topLeftCorner<3, 3>() = Sl;
-  kernels::Mat6A<ma> K;
-  kernels::MatAA<ma> sinv;
+  kernels::Mat6N<ma> K;
+  kernels::MatNN<ma> sinv;
   if constexpr (ma > 0) {
     using M3a = Eigen::Matrix<double, 3, ma>;
     using Ma3 = Eigen::Matrix<double, ma, 3>;

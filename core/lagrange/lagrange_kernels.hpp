@@ -13,15 +13,11 @@
 
 #include <Eigen/Core>
 
+#include "core/algorithms/kernel_types.hpp"
 #include "core/spatial/cholesky.hpp"
 #include "core/spatial/spatial.hpp"
 
 namespace anthrodyn::kernels {
-
-template <int ma>
-using Mat6A = Eigen::Matrix<double, 6, ma>;
-template <int ma>
-using MatAA = Eigen::Matrix<double, ma, ma>;
 
 namespace scalar {
 
@@ -65,10 +61,10 @@ inline void addLinearJointToParent(const Transform& X, const Mat3& Sl, Mat6& Dp)
 /// Dp += K sinv K^T (K = Xup^T [Ca; W^T Ca], sinv = sigma^-1; nothing for ma = 0) and the
 /// linear rows' K_l Sl K_l^T (addLinearJointToParent).
 template <int ma>
-EIGEN_ALWAYS_INLINE void addJointToParent(const Transform& X, const Mat3& Sl, const Mat6A<ma>& K,
-                                          const MatAA<ma>& sinv, Mat6& Dp) {
+EIGEN_ALWAYS_INLINE void addJointToParent(const Transform& X, const Mat3& Sl, const Mat6N<ma>& K,
+                                          const MatNN<ma>& sinv, Mat6& Dp) {
   if constexpr (ma > 0) {
-    const Mat6A<ma> G = K * sinv;
+    const Mat6N<ma> G = K * sinv;
     Dp.noalias() += G * K.transpose();
   }
   addLinearJointToParent(X, Sl, Dp);

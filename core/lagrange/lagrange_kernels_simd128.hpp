@@ -90,8 +90,8 @@ EIGEN_ALWAYS_INLINE void invertPivot(const Mat6& D, Mat3& Ainv, Mat3& W, Mat3& S
 /// (G = K sinv); its left half from the right half's linear columns, column j = sum_l
 /// Q_{3+l} (rx)_jl (Q = K_l L K_l^T is symmetric), plus G K_j^T.
 template <int ma>
-EIGEN_ALWAYS_INLINE void addJointToParent(const Transform& X, const Mat3& Sl, const Mat6A<ma>& K,
-                                          const MatAA<ma>& sinv, Mat6& Dp) {
+EIGEN_ALWAYS_INLINE void addJointToParent(const Transform& X, const Mat3& Sl, const Mat6N<ma>& K,
+                                          const MatNN<ma>& sinv, Mat6& Dp) {
   const double* e = X.E.data();
   const double* s = Sl.data();
   const double r0 = X.r.x(), r1 = X.r.y(), r2 = X.r.z();

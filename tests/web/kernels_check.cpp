@@ -203,13 +203,13 @@ void checkJointToParent() {
     Mat3 M3;
     for (int i = 0; i < 9; ++i) M3.data()[i] = U(rng);
     const Mat3 Sl = M3 * M3.transpose() + 0.1 * Mat3::Identity();
-    kernels::Mat6A<ma> Kc;
-    kernels::MatAA<ma> sinv;
+    kernels::Mat6N<ma> Kc;
+    kernels::MatNN<ma> sinv;
     for (int i = 0; i < 6 * ma; ++i) Kc.data()[i] = U(rng);
     if constexpr (ma > 0) {
-      kernels::MatAA<ma> Ms;
+      kernels::MatNN<ma> Ms;
       for (int i = 0; i < ma * ma; ++i) Ms.data()[i] = U(rng);
-      sinv = Ms * Ms.transpose() + 0.1 * kernels::MatAA<ma>::Identity();
+      sinv = Ms * Ms.transpose() + 0.1 * kernels::MatNN<ma>::Identity();
     }
     const Mat6 Dp = randomSpd();
     Mat6 D0 = Dp, D1 = Dp;
