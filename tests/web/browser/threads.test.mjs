@@ -56,6 +56,25 @@ test('a COOP/COEP page runs the threaded module; its steps equal the default mod
   await two.page.close();
 });
 
+test('back-to-back scene rebuilds on threads keep their threads (each rebuild briefly holds two pools)', async () => {
+  const { page, errors } = await openApp(isolated, '?threads=2');
+  const r = await page.evaluate(async () => {
+    const b = window.anthrodyn.bridge;
+    const sent = [];
+    for (let k = 0; k < 9; ++k) // posted without waiting: the worker takes them one after another
+      sent.push(b.callWith({ reframe: true }, k % 3 === 2 ? 'runScenario' : 'setHumanCount', k % 3 === 2 ? 'stand' : 2 + k)
+        .then(() => 'ok', (e) => String(e.message || e)));
+    const out = await Promise.all(sent);
+    await window.anthrodyn.settled();
+    return { out, threads: b.state.settings.threads, humans: b.model.humans };
+  });
+  assert.deepEqual(r.out, Array(9).fill('ok'));
+  assert.equal(r.threads, 2);
+  assert.equal(r.humans, 9); // (the last setHumanCount: 2 + 7)
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('without COOP/COEP, ?threads=2 gives an error that says what is needed', async () => {
   const page = await openFailing(plain, '?threads=2');
   const text = await page.locator('#error').textContent();
