@@ -13,7 +13,8 @@ import { HEADER, MODES } from './protocol.js';
 /// What the mirror takes from every status message (protocol.js).
 const STATUS_FIELDS = ['command', 'playing', 'speed', 'time', 'activeDofs', 'settings', 'scenario'];
 
-/// Most threads the physics step is given (more do not pay for 100 humans; docs/web.md "Threads").
+/// Most threads the physics step is given by default: the step's serial part bounds the gain
+/// at about 2.3x on 4 cores (docs/benchmarks.md "Threads"); ?threads=N asks for more.
 export const MAX_THREADS = 4;
 
 /// Threads for the physics step on this page: 1 (the default module) unless the page is
