@@ -126,7 +126,8 @@ TEST(SimulatorThreads, ThreadedStepsAreBitIdentical) {
   // (uneven ranges).
   for (const char* name : {"stand", "free", "squat-jump"}) {
     const StepResult one = run(name, 5, Algorithm::ABA, 1, 400);
-    for (int threads : {2, 3}) expectSameBits(one, run(name, 5, Algorithm::ABA, threads, 400), std::string(name) + " threads " + std::to_string(threads));
+    for (int threads : {2, 3})
+      expectSameBits(one, run(name, 5, Algorithm::ABA, threads, 400), std::string(name) + " threads " + std::to_string(threads));
   }
 }
 

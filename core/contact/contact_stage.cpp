@@ -265,7 +265,8 @@ int ContactStage::groundContactsByGroup(const Data& data, const Ground& g, const
   });
   int n = 0;
   for (int p = 0; p < parts; ++p) {
-    if (part_start_[p] != n) std::copy(out.begin() + part_start_[p], out.begin() + part_start_[p] + part_count_[p], out.begin() + n);
+    const auto from = out.begin() + part_start_[p];
+    if (part_start_[p] != n) std::copy(from, from + part_count_[p], out.begin() + n);
     n += part_count_[p];
   }
   return n;

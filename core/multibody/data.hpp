@@ -104,8 +104,9 @@ struct Data {
   /// humans is processed one human at a time with its workspace in cache.
   std::vector<int> groups;
   /// Per-body scratch of aba and hybridDynamics for the group being processed: entry k is
-  /// body groups[g] + k (with workers: entry k of the block of the thread processing it). Sized for the largest group (16 entries, ~24 kB, for a scene of
-  /// humans); its contents after a call are those of the last group and are not an output.
+  /// body groups[g] + k (with workers: entry k of the block of the part processing it). Sized
+  /// for the largest group (16 entries, ~24 kB, for a scene of humans) per part; its contents
+  /// after a call are those of the last groups and are not an output.
   std::vector<ArticulatedBody> scratch;
   int scratch_stride = 0;  ///< entries of scratch per thread (the largest group)
   /// Threads that aba, hybridDynamics and the ground cull split the groups over

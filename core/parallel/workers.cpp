@@ -33,8 +33,9 @@ Workers::Workers(int threads) : threads_(threads) {
   if (threads < 1 || threads > 64)
     throw std::invalid_argument("Workers: threads must be in [1, 64], got " + std::to_string(threads));
   if (threads > 1 && !available())
-    throw std::invalid_argument("Workers: this build has no threads (WebAssembly without -pthread): threads must be 1, got " +
-                                std::to_string(threads));
+    throw std::invalid_argument(
+        "Workers: this build has no threads (WebAssembly without -pthread): threads must be 1, got " +
+        std::to_string(threads));
 #if defined(__EMSCRIPTEN_PTHREADS__)
   const int idle = anthrodyn_idle_pool_workers();
   if (threads - 1 > idle)

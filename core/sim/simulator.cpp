@@ -370,7 +370,8 @@ IntegratorType Simulator::integrator() const { return impl_->integ; }
 
 void Simulator::setThreads(int threads) {
   if (threads == this->threads()) return;
-  std::unique_ptr<Workers> w = threads == 1 ? nullptr : std::make_unique<Workers>(threads);  // (Workers checks the count)
+  // (Workers checks the count)
+  std::unique_ptr<Workers> w = threads == 1 ? nullptr : std::make_unique<Workers>(threads);
   impl_->red->dynamics.data().useWorkers(w.get());
   impl_->workers = std::move(w);
 }
