@@ -43,16 +43,25 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
 /// IA = the rigid-body inertia I (body coordinates, about the body origin) in the body's
 /// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
 /// [Ibar'  [h']x; [h']x^T  m 1] with Ibar' = R Ibar R^T, h' = R h. Also returns Ibar', h'.
+/// principal (ArticulatedJointCode): Ibar = diag(l) and h = (0, 0, h_z), as for a segment in
+/// its principal axes with its centre of mass on the long axis, so R Ibar = R diag(l) (9
+/// products, not 27) and h' = h_z R e_z (3, not 9); the same sums without their zero terms.
 /// Always inlined: out of line (GCC's choice for this size), each of the 15 calls made pass 1
 /// spill and reload its live vector registers, all caller-saved in the x86-64 ABI (callgrind).
-EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, const Mat3& Rm, Mat6& IA, Mat3& Ib, Vec3& h) {
+EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, bool principal, const Mat3& Rm, Mat6& IA, Mat3& Ib,
+                                          Vec3& h) {
   // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
   const Mat3 R = Rm;
-  const Mat3 Ibar = I.Ibar;
   const double m = I.m;
-  h = mul(R, I.h);
   Mat3 T;  // R Ibar
-  for (int j = 0; j < 3; ++j) T.col(j) = mul(R, Ibar.col(j));
+  if (principal) {
+    h = I.h.z() * R.col(2);
+    for (int j = 0; j < 3; ++j) T.col(j) = I.Ibar(j, j) * R.col(j);
+  } else {
+    const Mat3 Ibar = I.Ibar;
+    h = mul(R, I.h);
+    for (int j = 0; j < 3; ++j) T.col(j) = mul(R, Ibar.col(j));
+  }
   double x[3][3];
   for (int j = 0; j < 3; ++j)
     for (int k = j; k < 3; ++k)  // T R^T, symmetric: upper triangle, mirrored
@@ -107,7 +116,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
     B.c = rotated(B.R, cJ) + crossMotion(vp, vJR);
     Mat3 Ib;
     Vec3 h;
-    inertiaToAligned(I, B.R, B.IA, Ib, h);
+    inertiaToAligned(I, code.principal, B.R, B.IA, Ib, h);
   }
   B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v (- f_ext: externalForceStep)
 }
@@ -160,7 +169,7 @@ inline void velocityStep(const Model& model, const ArticulatedJointCode& code, A
     B.c.tail<3>() = cross(vl, w);
     Mat3 Ib;
     Vec3 h;
-    inertiaToAligned(I, B.R, B.IA, Ib, h);
+    inertiaToAligned(I, code.principal, B.R, B.IA, Ib, h);
     const Vec3 nI = mul(Ib, wi) + cross(h, vl), fI = I.m * vl - cross(h, wi);  // I v
     B.pA.head<3>() = cross(wi, nI) + cross(vl, fI);                             // v x* I v
     B.pA.tail<3>() = cross(wi, fI);

@@ -31,6 +31,10 @@ Data::Data(const Model& model)
     jc.rotational = J.rotationAxes() > 0;
     for (int k = 0; k < J.rotationAxes(); ++k) jc.axis[k] = static_cast<signed char>(signedCoordinateAxisCode(J.axes[k]));
     jc.tree_rotation = model.Xtree[i].E != Mat3::Identity();
+    // a segment in its principal axes with its centre of mass on the long axis (the human's but the feet)
+    const Inertia& I = model.inertia[i];
+    jc.principal = I.Ibar(0, 1) == 0.0 && I.Ibar(0, 2) == 0.0 && I.Ibar(1, 2) == 0.0 && I.Ibar(1, 0) == 0.0 &&
+                   I.Ibar(2, 0) == 0.0 && I.Ibar(2, 1) == 0.0 && I.h.x() == 0.0 && I.h.y() == 0.0;
   }
 }
 

@@ -67,6 +67,7 @@ struct ArticulatedJointCode {
   signed char axis[3] = {-1, -1, -1};  ///< signedCoordinateAxisCode of rotation axis k (-1: a general axis)
   bool rotational = false;             ///< revolute, universal or Euler: S from Joint::rotateAxes
   bool tree_rotation = false;          ///< Xtree's E is not the identity
+  bool principal = false;              ///< the body's Ibar is diagonal and h = (0, 0, h_z) (aba_steps.hpp)
 };
 
 struct Data {
