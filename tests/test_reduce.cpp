@@ -162,11 +162,14 @@ TEST(ReduceModel, BodyAndDofCountsAreExact) {
 
 TEST(ReduceModel, StateMapsRoundTrip) {
   std::mt19937 rng(8);
-  for (int trial = 0; trial < 4; ++trial) {
+  for (int trial = 0; trial < 5; ++trial) {
     const Model full = makeRandomTree(rng, 18);
-    const std::vector<char> locked = randomLocks(rng, full);
+    // the last trial locks nothing: the maps are the identity and the states map by copies
+    const std::vector<char> locked = trial < 4 ? randomLocks(rng, full) : std::vector<char>(full.nv, 0);
     const VecX q = full.randomConfiguration(rng), v = randomVector(rng, full.nv);
     const ReducedModel r = reduceModel(full, locked, q, trial % 2 == 0);
+    if (trial == 4) EXPECT_TRUE(r.identity);
+    if (r.model.nv < full.nv) EXPECT_FALSE(r.identity);
     // The maps cover exactly the kept coordinates and DOFs, each once.
     const std::set<int> vs(r.vmap.begin(), r.vmap.end()), qs(r.qmap.begin(), r.qmap.end());
     EXPECT_EQ(static_cast<int>(vs.size()), r.model.nv);

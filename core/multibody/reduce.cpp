@@ -1,6 +1,7 @@
 #include "core/multibody/reduce.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -186,15 +187,28 @@ ReducedModel reduceModel(const Model& full, const std::vector<char>& locked, con
     r.kept_locked[k] = keptLockedFull[r.vmap[k]];
     r.coordinate[k] = r.model.qIndexOfDof(k);
   }
+  r.identity = r.model.nq == full.nq && r.model.nv == full.nv;
+  for (int k = 0; r.identity && k < r.model.nq; ++k) r.identity = r.qmap[k] == k;
+  for (int k = 0; r.identity && k < r.model.nv; ++k) r.identity = r.vmap[k] == k;
   return r;
 }
 
 void gatherState(const ReducedModel& r, const VecX& q, const VecX& v, VecX& qr, VecX& vr) {
+  if (r.identity) {  // the same entries, without the index loads (a few % of a step of many humans)
+    std::copy(q.data(), q.data() + r.model.nq, qr.data());
+    std::copy(v.data(), v.data() + r.model.nv, vr.data());
+    return;
+  }
   for (int k = 0; k < r.model.nq; ++k) qr[k] = q[r.qmap[k]];
   for (int k = 0; k < r.model.nv; ++k) vr[k] = v[r.vmap[k]];
 }
 
 void scatterState(const ReducedModel& r, const VecX& qr, const VecX& vr, VecX& q, VecX& v) {
+  if (r.identity) {
+    std::copy(qr.data(), qr.data() + r.model.nq, q.data());
+    std::copy(vr.data(), vr.data() + r.model.nv, v.data());
+    return;
+  }
   for (int k = 0; k < r.model.nq; ++k) q[r.qmap[k]] = qr[k];
   for (int k = 0; k < r.model.nv; ++k) v[r.vmap[k]] = vr[k];
 }

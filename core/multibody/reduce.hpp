@@ -32,6 +32,7 @@ struct ReducedModel {
   std::vector<Transform> X_body;   ///< full nbodies: fullbody_X_reducedbody (constant while the locks hold)
   std::vector<char> kept_locked;   ///< model.nv: a locked DOF kept in the state (partly locked joint, not split)
   std::vector<int> coordinate;     ///< model.nv: reduced q index of the DOF's scalar coordinate, -1 if none
+  bool identity = false;           ///< qmap and vmap are the identity (nothing welded): states map by copies
 };
 
 /// The model with the DOFs marked in `locked` (size full.nv; only DOFs with a scalar

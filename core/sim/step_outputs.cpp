@@ -1,5 +1,7 @@
 #include "core/sim/step_outputs.hpp"
 
+#include <algorithm>
+
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/rnea.hpp"
 
@@ -30,13 +32,18 @@ void StepOutputs::startStep(const VecX& q, const VecX& v) {
 }
 
 void StepOutputs::record(const ReducedModel& r, const VecX& qdd, const VecX& tau, int prescribed) {
-  qdd_.setZero();
+  prescribed_ = prescribed;
+  if (r.identity) {  // nothing welded: every DOF is a reduced one
+    std::copy(qdd.data(), qdd.data() + r.model.nv, qdd_.data());
+    std::copy(tau.data(), tau.data() + r.model.nv, tau_.data());
+    return;
+  }
+  qdd_.setZero();  // a welded DOF does not move; its holding torque comes from computeForces
   tau_.setZero();
   for (int k = 0; k < r.model.nv; ++k) {
     qdd_[r.vmap[k]] = qdd[k];
     tau_[r.vmap[k]] = tau[k];
   }
-  prescribed_ = prescribed;
 }
 
 const VecX& StepOutputs::jointTorques(const Model& full, const Controls& controls,
