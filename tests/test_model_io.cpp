@@ -155,10 +155,12 @@ TEST(ModelIo, RandomTreesRoundTripIsExact) {
 
 TEST(ModelIo, ExampleFilesAreCurrent) {
   // data/models/humanoid.json is makeHumanoidTree() written by this writer; reading it
-  // gives the same Model bit for bit, and writing it again gives the same bytes.
+  // gives the same Model (bit for bit but Ibar: makeHumanoidTree computes it in code, and
+  // compilers round its a b + c terms differently, GCC 12 and clang 14 contracting different
+  // ones into fused multiply-adds: 1 ulp here), and writing it again gives the same bytes.
   const std::string path = test::sourcePath("data/models/humanoid.json");
   const Model m = readModelJsonFile(path);
-  expectBitIdentical(makeHumanoidTree(), m);
+  expectBitIdentical(makeHumanoidTree(), m, 4.0);
   EXPECT_EQ(readText(path), writeModelJson(m));
 }
 

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -99,6 +103,32 @@ void expectUrdfError(const std::string& xml, std::initializer_list<const char*> 
 }
 
 using anthrodyn::test::replaced;
+
+/// a and b are the same text but for numbers within `ulps` units in the last place of each
+/// other (same tokens otherwise): the generated example's inertias, computed in code, round
+/// differently under compilers that fuse different a b + c terms (GCC 12, clang 14: 1 ulp).
+void expectSameTextUpToUlps(const std::string& a, const std::string& b, double ulps) {
+  const char* pa = a.c_str();
+  const char* pb = b.c_str();
+  int numbers = 0;
+  while (*pa && *pb) {
+    const bool num_a = std::isdigit(static_cast<unsigned char>(*pa)) || (*pa == '-' && std::isdigit(pa[1]));
+    const bool num_b = std::isdigit(static_cast<unsigned char>(*pb)) || (*pb == '-' && std::isdigit(pb[1]));
+    if (num_a && num_b) {
+      char *ea, *eb;
+      const double x = std::strtod(pa, &ea), y = std::strtod(pb, &eb);
+      ASSERT_LE(std::abs(x - y), ulps * std::numeric_limits<double>::epsilon() * std::max(std::abs(x), std::abs(y)))
+          << "number " << numbers << ": " << std::string(pa, ea - pa) << " vs " << std::string(pb, eb - pb);
+      pa = ea, pb = eb, ++numbers;
+      continue;
+    }
+    ASSERT_EQ(*pa, *pb) << "text differs at byte " << (pa - a.c_str()) << ": \"" << std::string(pa).substr(0, 40)
+                        << "\" vs \"" << std::string(pb).substr(0, 40) << "\"";
+    ++pa, ++pb;
+  }
+  EXPECT_EQ(*pa, *pb) << "one text is longer";
+  EXPECT_GT(numbers, 100);
+}
 
 /// Read options that keep one body per URDF link (no folding).
 UrdfReadOptions unfolded(bool floating_base = false) {
@@ -264,11 +294,12 @@ TEST(Urdf, TinyInertiaOnMasslessLinksPerturbsLittle) {
 }
 
 TEST(Urdf, ExampleFileIsCurrent) {
-  // data/models/humanoid.urdf = writeUrdf(makeHumanoidTree()) (anthrodyn example -o ...).
+  // data/models/humanoid.urdf = writeUrdf(makeHumanoidTree()) (anthrodyn example -o ...),
+  // byte for byte but the last bits of a number (expectSameTextUpToUlps).
   std::ifstream in(test::sourcePath("data/models/humanoid.urdf"));
   std::ostringstream s;
   s << in.rdbuf();
-  EXPECT_EQ(s.str(), writeUrdf(makeHumanoidTree()));
+  expectSameTextUpToUlps(s.str(), writeUrdf(makeHumanoidTree()), 4.0);
 }
 
 TEST(Urdf, ExportImportJsonRoundTripIsExact) {
