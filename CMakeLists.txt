@@ -1,4 +1,14 @@
 cmake_minimum_required(VERSION 3.20)
+# Native builds prefer clang++ where it is installed (Debian's clang 14 beside GCC 12): the
+# same code runs ~20 % faster from it (ABA on the human 2.11 -> 1.72 us, docs/benchmarks.md
+# "Compilers"). A compiler given by CMAKE_CXX_COMPILER, the CXX variable or a toolchain file
+# (emcmake's) is kept; -DCMAKE_CXX_COMPILER=g++ builds with GCC.
+if(NOT DEFINED CMAKE_CXX_COMPILER AND NOT DEFINED ENV{CXX} AND NOT DEFINED CMAKE_TOOLCHAIN_FILE)
+  find_program(ANTHRODYN_CLANGXX NAMES clang++)
+  if(ANTHRODYN_CLANGXX)
+    set(CMAKE_CXX_COMPILER "${ANTHRODYN_CLANGXX}")
+  endif()
+endif()
 project(anthrodyn VERSION 0.1.0 LANGUAGES CXX)
 
 # Release with -O3 by default: dynamics code is unusable at -O0.

@@ -60,6 +60,9 @@ NATIVE_LIBS=()
 if ls /usr/lib/*/libtinyxml2.so >/dev/null 2>&1 && grep -q '^TINYXML2_LIBRARY:FILEPATH=/' $NATIVE_BUILD/CMakeCache.txt; then
   NATIVE_LIBS+=(-ltinyxml2)
 fi
+# The tree's compiler (CMake prefers clang++, CMakeLists.txt) compiles the harnesses too.
+NATIVE_CXX=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' $NATIVE_BUILD/CMakeCache.txt | head -1)
+NATIVE_CXX=${NATIVE_CXX:-c++}
 CORE_LIB=$NATIVE_BUILD/core/libanthrodyn_core.a
 BENCH_BIN=$NATIVE_BUILD/native-bench/anthrodyn_bench
 if ! cmake --build $NATIVE_BUILD -j"$JOBS" --target anthrodyn_bench; then
@@ -69,7 +72,7 @@ if ! cmake --build $NATIVE_BUILD -j"$JOBS" --target anthrodyn_bench; then
   echo "bench: target anthrodyn_bench failed to build (see above); using $BENCH_BIN (native-bench/bench_scaling.cpp alone)"
   if [ ! -x "$BENCH_BIN" ] || [ "$CORE_LIB" -nt "$BENCH_BIN" ] || [ native-bench/bench_scaling.cpp -nt "$BENCH_BIN" ] || \
      [ native-bench/portable/cases.hpp -nt "$BENCH_BIN" ]; then
-    c++ "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/bench_scaling.cpp "$CORE_LIB" \
+    "$NATIVE_CXX" "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/bench_scaling.cpp "$CORE_LIB" \
       "${NATIVE_LIBS[@]}" -lbenchmark_main -lbenchmark -pthread -o "$BENCH_BIN"
   fi
 fi
@@ -79,8 +82,8 @@ fi
 PORTABLE_NATIVE=$NATIVE_BUILD/anthrodyn_portable_bench
 if [ ! -x "$PORTABLE_NATIVE" ] || [ "$CORE_LIB" -nt "$PORTABLE_NATIVE" ] || \
    [ native-bench/portable/bench.cpp -nt "$PORTABLE_NATIVE" ] || [ native-bench/portable/cases.hpp -nt "$PORTABLE_NATIVE" ]; then
-  echo "c++ ${NATIVE_FLAGS[*]} native-bench/portable/bench.cpp -> $PORTABLE_NATIVE"
-  c++ "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/portable/bench.cpp "$CORE_LIB" "${NATIVE_LIBS[@]}" \
+  echo "$NATIVE_CXX ${NATIVE_FLAGS[*]} native-bench/portable/bench.cpp -> $PORTABLE_NATIVE"
+  "$NATIVE_CXX" "${NATIVE_FLAGS[@]}" -I. -isystem /usr/include/eigen3 native-bench/portable/bench.cpp "$CORE_LIB" "${NATIVE_LIBS[@]}" \
     -o "$PORTABLE_NATIVE"
 fi
 
@@ -146,7 +149,7 @@ stage "summary -> $OUT/summary.md"
 MACHINE_CPU=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
 export BENCH_CPU="$MACHINE_CPU" BENCH_CORES="$(nproc)" BENCH_LOAD_START="$LOAD_START" \
   BENCH_LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)" BENCH_RUN_S="$RUN_S" BENCH_QUICK="$QUICK" \
-  BENCH_NATIVE_FLAGS="${NATIVE_FLAGS[*]}" BENCH_CXX="$(c++ --version | head -1)" \
+  BENCH_NATIVE_FLAGS="${NATIVE_FLAGS[*]}" BENCH_CXX="$("$NATIVE_CXX" --version | head -1)" \
   BENCH_EMCC="$( [ "$WASM" = 1 ] && emcc --version 2>/dev/null | head -1 || echo none)" \
   BENCH_NODE="$(node --version)" BENCH_COMMIT="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(
     n=$(git status --porcelain -- core 2>/dev/null | wc -l); [ "$n" -gt 0 ] && echo " + $n uncommitted core/ change(s) in the work tree")"
