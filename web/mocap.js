@@ -9,6 +9,7 @@
 // simulation again.
 import * as THREE from 'three';
 import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
 import { floorMesh, makeForceArrow, setForceArrow } from './contact.js';
 
 const REDRAW_MS = 100; // playhead redraw interval
