@@ -103,7 +103,7 @@ export function formatNumber(v) {
 /// An axis: `io` holds its scale's range [lo, hi], `dim` (the plot's width or height, CSS px),
 /// `space` (the least spacing of its ticks, CSS px) and, out, the ticks' increment; `ticks` the
 /// tick values, `n` of them; `labels` their strings.
-const IO = Object.freeze({ lo: 0, hi: 1, dim: 2, space: 3, incr: 4, length: 5 });
+export const IO = Object.freeze({ lo: 0, hi: 1, dim: 2, space: 3, incr: 4, length: 5 });
 function makeAxis(space) {
   const io = new Float64Array(IO.length);
   io[IO.space] = space;
@@ -117,6 +117,7 @@ function axisTicks(axis) {
   const io = axis.io, ticks = axis.ticks, lo = io[IO.lo], hi = io[IO.hi], dim = io[IO.dim], space = io[IO.space];
   const delta = hi - lo;
   axis.n = 0;
+  io[IO.incr] = 0;
   if (!(delta > 0) || !(dim > 0)) return;
   const want = (space / dim) * delta;
   let k = 0;
@@ -150,7 +151,7 @@ export function niceTicks(lo, hi, dim, space) {
   axis.io[IO.hi] = hi;
   axis.io[IO.dim] = dim;
   axisTicks(axis);
-  return { ticks: Array.from(axis.ticks.subarray(0, axis.n)), incr: axis.n ? axis.io[IO.incr] : 0 };
+  return { ticks: Array.from(axis.ticks.subarray(0, axis.n)), incr: axis.io[IO.incr] };
 }
 
 /// A live chart. opts: {title, series: [{label, stroke, width = 1, right = false}], rightStroke}
