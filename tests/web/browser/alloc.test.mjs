@@ -15,12 +15,21 @@
 // they do not inline. So the test measures once the frame code runs in Maglev code and once it
 // runs in TurboFan code, waiting for each state (%GetOptimizationStatus, with V8's tier-up
 // counts lowered so that it comes after hundreds of frames, not thousands), not for a time.
+//
+// The second test lets the charts redraw (one chart about every 37.5 ms, web/plots.js) and holds
+// a chart redraw to CHART_ALLOWED bytes, the same four boxed numbers: in steady state a redraw
+// makes nothing (web/live_chart.js), but a tick value the x axis has not shown before formats one
+// new label string (once every few seconds per chart: tens of bytes over some 16 redraws of that
+// chart); main's uPlot charts made about 3 kB per redraw (the scales' scan, the axes' tick
+// arrays and label strings, setData's arrays).
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { heapSplit, openApp, start, until } from './helpers.mjs';
 
 const FRAMES = 200; // frames measured per window
 const ALLOWED = 64; // bytes per frame on the frame path (see above)
+const CHART_FRAMES = 400; // frames measured per window with the charts redrawing (some 170 redraws)
+const CHART_ALLOWED = 64; // bytes per chart redraw (see above)
 const FLAGS = '--js-flags=--allow-natives-syntax --invocation-count-for-maglev=100 --invocation-count-for-turbofan=300';
 
 /// The tier of each function of the frame path (run in the page): 'I'nterpreted, 'B'aseline
@@ -79,6 +88,80 @@ test('the frame path allocates at most a few boxed numbers per frame, after the 
   await measure(`in optimised code (${JSON.stringify(await page.evaluate(TIERS))})`);
   await untilTiers((t) => t.tick === 'T' && t.show === 'T');
   await measure(`in TurboFan code (${JSON.stringify(await page.evaluate(TIERS))})`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+/// The tiers of the charts' functions (those reachable from the page; a build without them,
+/// e.g. main's uPlot charts, has fewer). Not Plots.redraw: V8 inlines it into Plots.push, and an
+/// inlined function's own code is never optimised.
+const CHART_TIERS = `(() => {
+  const a = window.anthrodyn.app, p = a.plots, c = p.charts[0].chart, fns = { tickFn: a.tickFn, tick: a.tick, push: p.push };
+  if (c) Object.assign(fns, { draw: c.draw, axisLines: c.axisLines, axisLabels: c.axisLabels, tickPixel: c.tickPixel, label: c.axes[0].labels.label });
+  const o = {};
+  for (const k in fns) { const s = %GetOptimizationStatus(fns[k]); o[k] = s & 32 ? 'T' : s & 16 ? 'M' : s & 16384 ? 'B' : 'I'; }
+  return o;
+})()`;
+
+test('a chart redraw allocates at most a few boxed numbers, after the Maglev and after the TurboFan tier-up (10 standing humans)', async (t) => {
+  const { page, errors } = await openApp(env);
+  await page.evaluate(async () => {
+    const a = window.anthrodyn, b = a.bridge, plots = a.app.plots;
+    a.play(false);
+    await b.callWith({ reframe: true }, 'setHumans', Array.from({ length: 10 }, () => ({})));
+    await b.callWith({ reframe: true }, 'runScenario', 'stand');
+    await a.settled();
+    a.app.viewer.renderer.render = () => {};
+    a.app.hudAt = Infinity; // (the HUD's strings held off; the charts redraw)
+    // the charts redrawn, counted from outside (plots.lastDraw changes once per redraw call, which
+    // draws one chart, or all four after a gap of over 150 ms)
+    window.perfRedraws = 0;
+    let last = plots.lastDraw;
+    const perfCount = () => {
+      const v = plots.lastDraw; // (Infinity: held off by the test)
+      if (v !== last && v !== Infinity) window.perfRedraws += v - last > 150 ? plots.charts.length : 1;
+      last = v;
+      requestAnimationFrame(perfCount);
+    };
+    requestAnimationFrame(perfCount);
+    a.play(true);
+  });
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('HeapProfiler.enable');
+  const state = () => page.evaluate(() => ({ frames: window.anthrodyn.frames(), redraws: window.perfRedraws, t: window.anthrodyn.time() }));
+  /// The frame callback's bytes (the frame path and the charts, wherever V8 inlined what) per
+  /// frame over CHART_FRAMES frames, the redraw on or held off; and the redraws.
+  const sample = async (label, on) => {
+    await page.evaluate((on) => { window.anthrodyn.app.plots.lastDraw = on ? performance.now() : Infinity; }, on);
+    const before = await state();
+    await cdp.send('HeapProfiler.startSampling', { samplingInterval: 16, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true });
+    await untilFrames(page, before.frames + CHART_FRAMES);
+    const { profile } = await cdp.send('HeapProfiler.stopSampling');
+    const after = await state();
+    const frames = after.frames - before.frames, redraws = after.redraws - before.redraws, h = heapSplit(profile, frames, { tickFn: true });
+    assert.ok(after.t > before.t && (on ? redraws > frames / 6 : redraws === 0), `${label}: ${JSON.stringify({ on, before, after })}`);
+    assert.equal(await page.evaluate(() => window.anthrodyn.error()), null);
+    return { frames, redraws, bytes: h.heapFramePath + h.heapCharts, functions: h.heapFramePathFunctions };
+  };
+  // A chart redraw's bytes: the frame callback's bytes per frame with the redraw on less those
+  // with it held off, times frames per redraw. (Under an optimising tier Plots.redraw and what it
+  // calls may be inlined into the frame callback, and the bundle's one file names no module: so
+  // by difference, not by function.)
+  const measure = async (label) => {
+    const off = await sample(label, false), on = await sample(label, true);
+    const perRedraw = ((on.bytes - off.bytes) * on.frames) / on.redraws;
+    t.diagnostic(`${label}: ${perRedraw.toFixed(1)} B per chart redraw (${on.redraws} redraws in ${on.frames} frames; ` +
+      `${on.bytes.toFixed(1)} B per frame with the redraw, ${off.bytes.toFixed(1)} without)`);
+    assert.ok(perRedraw <= CHART_ALLOWED,
+      `${label}: ${perRedraw.toFixed(1)} B per chart redraw (at most ${CHART_ALLOWED}; ${on.redraws} redraws in ${on.frames} frames), ` +
+      `by function (B per frame): ${JSON.stringify(on.functions)}`);
+  };
+  const untilTiers = (ok) => until(page, `(${ok.toString()})(${CHART_TIERS})`, undefined, 180000);
+  await until(page, () => window.anthrodyn.app.recorder.count > 650, undefined, 180000);
+  await untilTiers((t) => Object.values(t).every((x) => x === 'M' || x === 'T'));
+  await measure(`in optimised code (${JSON.stringify(await page.evaluate(CHART_TIERS))})`);
+  await untilTiers((t) => Object.values(t).every((x) => x === 'T'));
+  await measure(`in TurboFan code (${JSON.stringify(await page.evaluate(CHART_TIERS))})`);
   assert.deepEqual(errors, []);
   await page.close();
 });

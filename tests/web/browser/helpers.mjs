@@ -66,15 +66,18 @@ export function until(page, fn, arg, timeout = 30000) {
 /// animation frame by part of the page (tests/web/perf.mjs's header says which), and the
 /// functions that allocated on the frame path. A sample is attributed to the nearest function
 /// with a script (a builtin or API call counts as its caller's, named after it: "caller > builtin").
+/// The frame path is what runs under App.tick; with `tickFn`, also what runs in App.tickFn, the
+/// closure that calls it (requestAnimationFrame's callback): an optimising tier may inline tick
+/// into it, and then no frame of the stack is named tick and the frame path's bytes count as other.
 const PARTS = { hud: 'hud', redraw: 'charts', render: 'draw' };
-export function heapSplit(profile, frames) {
+export function heapSplit(profile, frames, { tickFn = false } = {}) {
   const bytes = { frame: 0, hud: 0, charts: 0, draw: 0, messages: 0, other: 0, measurement: 0 };
   const fns = new Map();
   let total = 0;
   const walk = (node, part, owner) => {
     const cf = node.callFrame, f = cf.functionName;
     if (cf.url) owner = `${f || '(anonymous)'} ${cf.url.split('/').pop()}:${cf.lineNumber + 1}:${cf.columnNumber + 1}`;
-    if (f === 'tick' && part === 'other') part = 'frame';
+    if ((f === 'tick' || (tickFn && /(^|\.)tickFn$/.test(f))) && part === 'other') part = 'frame';
     else if (part === 'frame' && PARTS[f]) part = PARTS[f];
     else if (part === 'other' && (f === 'receive' || f === 'receiveFrame' || /onmessage/.test(f))) part = 'messages';
     const own = cf.url && f.startsWith('perf') ? 'measurement' : owner && owner.startsWith('perf') ? 'measurement' : part;
