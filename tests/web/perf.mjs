@@ -41,7 +41,7 @@
 //      frame path   under the frame callback (App.tick), except the three below: reading the
 //                   frame, instances, contacts, plot samples, recording (target: 0 B)
 //      HUD          App.hud, the HUD's text (at most every 150 ms)
-//      charts       Plots.redraw, uPlot's redraw (every 150 ms; before: the part of it in setData)
+//      charts       Plots.redraw: the live charts' redraw (every 150 ms; older builds: uPlot's)
 //      draw         Viewer.render: three.js's WebGL submission
 //      messages     PhysicsClient.receive and the worker port's onmessage: the frames (the
 //                   browser's event and ArrayBuffer, the page's Float64Array view) and statuses
@@ -52,7 +52,10 @@
 //    A function an optimising tier inlines is attributed to its caller: once V8 inlines
 //    App.hud or Plots.redraw into the frame callback their bytes count as the frame path's, so
 //    a second profile of as many frames follows with the HUD and the redraw held off (the
-//    frame path alone; tests/web/browser/alloc.test.mjs asserts 0 for it at 10 humans);
+//    frame path alone; tests/web/browser/alloc.test.mjs asserts 0 for it at 10 humans), and a
+//    third with the redraw on again (the HUD held off): the bytes per chart redraw are the
+//    difference of the two, per chart redrawn (these two count what runs in App.tickFn, the
+//    closure an optimising tier inlines App.tick into, as the frame path too);
 //  * input to visible response: real mouse clicks on a joint slider (CDP input events);
 //    from the pointerdown's timestamp to the end of the first frame callback that drew a
 //    state including the change (after: a frame whose header names the command; before:
@@ -279,9 +282,43 @@ async function appRun(p, n, integrator, speed, { timings = false, heap = false, 
     await p.page.waitForTimeout(APP_MS);
     const held = (await cdp.send('HeapProfiler.stopSampling')).profile;
     const frames = (await p.page.evaluate(() => window.anthrodyn.frames())) - f0;
-    await cdp.detach();
-    const hs = heapSplit(held, Math.max(frames, 1));
+    const hs = heapSplit(held, Math.max(frames, 1), { tickFn: true });
     r.heapHeldOff = { frames, framePath: hs.heapFramePath, hud: hs.heapHud, charts: hs.heapCharts, functions: hs.heapFramePathFunctions };
+    // Then the charts' redraw on again (the HUD still held off): a chart redraw's bytes are this
+    // window's frame callback bytes less the held-off window's, per chart redrawn (by difference:
+    // V8 inlines Plots.redraw into Plots.push and App.tick into App.tickFn, and the bundle names
+    // no module, so by function they are not told apart). The charts redrawn are counted from a
+    // callback of our own: plots.lastDraw changes once per redraw call, which draws one chart, or
+    // all of them after a gap of over 150 ms.
+    const c0 = await p.page.evaluate(() => {
+      const plots = window.anthrodyn.app.plots;
+      plots.lastDraw = performance.now();
+      window.perfRedraws = 0;
+      let last = plots.lastDraw;
+      const perfCount = () => {
+        const v = plots.lastDraw;
+        if (v !== last && v !== Infinity) window.perfRedraws += v - last > 150 ? plots.charts.length : 1;
+        last = v;
+        if (window.perfRedraws >= 0) requestAnimationFrame(perfCount);
+      };
+      requestAnimationFrame(perfCount);
+      return window.anthrodyn.frames();
+    });
+    await cdp.send('HeapProfiler.startSampling', {
+      samplingInterval: SAMPLING, includeObjectsCollectedByMajorGC: true, includeObjectsCollectedByMinorGC: true,
+    });
+    await p.page.waitForTimeout(APP_MS);
+    const redrawing = (await cdp.send('HeapProfiler.stopSampling')).profile;
+    const c1 = await p.page.evaluate(() => {
+      const n = window.perfRedraws;
+      window.perfRedraws = -1; // (the counter stops)
+      window.anthrodyn.app.plots.lastDraw = Infinity;
+      return { frames: window.anthrodyn.frames(), redraws: n };
+    });
+    await cdp.detach();
+    const cframes = Math.max(c1.frames - c0, 1), hc = heapSplit(redrawing, cframes, { tickFn: true });
+    const on = hc.heapFramePath + hc.heapCharts + hc.heapHud, off = hs.heapFramePath + hs.heapCharts + hs.heapHud;
+    r.heapRedraw = { frames: cframes, redraws: c1.redraws, perFrame: on, heldOffPerFrame: off, perRedraw: ((on - off) * cframes) / Math.max(c1.redraws, 1), functions: hc.heapFramePathFunctions };
   }
   await p.page.evaluate(() => window.anthrodyn.play(false));
   return r;
@@ -453,6 +490,14 @@ if (ONLY.has('frame')) {
       const r = get('frame', b.name, (x) => x.draw === draw), h = r.heapHeldOff;
       console.log(`${b.name}${draw ? '' : ', drawing off'}: ${JSON.stringify(r.heapFramePathFunctions)}\n  held off (${h.frames}): ` +
         `${(h.framePath + h.hud + h.charts).toFixed(0)} B ${JSON.stringify(h.functions)}`);
+    }
+  console.log('\ncharts: B per chart redraw (the frame callback with the redraw on, HUD held off, less with both held off; ' +
+    'B per frame on / off, redraws in frames), by function');
+  for (const draw of [true, false])
+    for (const b of builds) {
+      const c = get('frame', b.name, (x) => x.draw === draw).heapRedraw;
+      console.log(`| ${b.name}${draw ? '' : ', drawing off'} | ${c.perRedraw.toFixed(1)} | ${c.perFrame.toFixed(1)} / ${c.heldOffPerFrame.toFixed(1)} | ` +
+        `${c.redraws} in ${c.frames} | ${JSON.stringify(c.functions)} |`);
     }
 }
 if (ONLY.has('latency')) {
