@@ -1,5 +1,5 @@
 // A chart line at the resolution it is drawn: at most a few points per pixel column, whatever the
-// number of samples (plots.js's uPlot path builder; no DOM, so tests/web/node/decimate.test.mjs
+// number of samples (the live charts' lines, live_chart.js; no DOM, so tests/web/node/decimate.test.mjs
 // runs it in Node).
 //
 // Samples are mapped to canvas pixels as uPlot maps them (linear scales, the same arithmetic,

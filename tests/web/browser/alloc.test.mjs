@@ -20,7 +20,7 @@
 // a chart redraw to CHART_ALLOWED bytes, the same four boxed numbers: in steady state a redraw
 // makes nothing (web/live_chart.js), but a tick value the x axis has not shown before formats one
 // new label string (once every few seconds per chart: tens of bytes over some 16 redraws of that
-// chart); main's uPlot charts made about 3 kB per redraw (the scales' scan, the axes' tick
+// chart); main's uPlot charts made 5.5 kB per redraw here (the scales' scan, the axes' tick
 // arrays and label strings, setData's arrays).
 import test from 'node:test';
 import assert from 'node:assert/strict';
@@ -58,9 +58,10 @@ test('the frame path allocates at most a few boxed numbers per frame, after the 
     await b.callWith({ reframe: true }, 'runScenario', 'stand');
     await a.settled();
     a.app.viewer.renderer.render = () => {}; // no WebGL draw (three.js's, not the page's)
-    // The HUD's text and the charts' redraw (at most every 150 ms, by design; they make strings
-    // and uPlot's arrays) are held off, so that every measured frame is the frame path alone:
-    // an optimising tier may inline them into it, and then the profile cannot tell them apart.
+    // The HUD's text and the charts' redraw (at most every 150 ms, by design; the HUD makes
+    // strings, the redraw is the second test's) are held off, so that every measured frame is the
+    // frame path alone: an optimising tier may inline them into it, and then the profile cannot
+    // tell them apart.
     a.app.hudAt = Infinity;
     a.app.plots.lastDraw = Infinity;
     a.play(true);

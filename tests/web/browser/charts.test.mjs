@@ -38,7 +38,8 @@ test('the live charts: titles and legends with units; each line lies on its samp
   assert.deepEqual(got.titles.slice(0, 2), ['energy [J]', 'angular momentum about CoM [N m s]']);
   assert.match(got.titles[2], /^selected DOF/);
   assert.match(got.titles[3], /^vertical ground reaction \/ body weight/);
-  assert.deepEqual(got.legends.slice(0, 3), [['total', 'kinetic', 'potential'], ['Lx', 'Ly', 'Lz'], ['angle [rad]', 'torque [N m]']]);
+  assert.deepEqual(got.legends.slice(0, 3),
+    [['total', 'kinetic', 'potential'], ['Lx', 'Ly', 'Lz'], ['angle [rad]', 'torque [N m]']]);
   assert.equal(got.legends[3].length, 3);
   assert.equal(got.legends[3][2], 'all ground contacts');
 
@@ -62,8 +63,9 @@ test('the live charts: titles and legends with units; each line lies on its samp
       if (inGap) assert.deepEqual(rows, [], `column ${x}: no line in the gap`);
       else {
         // (where a stroke ends at the gap it covers half its end column, blended with what is under it)
-        if (!(v === 2 && (x === col(99) || x === col(150)))) assert.ok(rows.length > 0, `column ${x}: the line of ${v} is drawn`);
-        assert.ok(rows.every((y) => Math.abs(y - row(v)) <= 1), `column ${x}: the line of ${v} at row ${row(v)}, drawn at ${rows}`);
+        const end = v === 2 && (x === col(99) || x === col(150));
+        if (!end) assert.ok(rows.length > 0, `column ${x}: the line of ${v} is drawn`);
+        assert.ok(rows.every((y) => Math.abs(y - row(v)) <= 1), `column ${x}: the line of ${v} at row ${row(v)}, at ${rows}`);
       }
     }
   assert.deepEqual(errors, []);

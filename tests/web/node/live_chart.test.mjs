@@ -84,9 +84,12 @@ test('live chart: each y scale holds every finite sample of its series, padded 1
 });
 
 test('live chart: the ticks are the finest nice increment at least the spacing apart, its multiples inside the range', () => {
-  const r = rng(2), nice = (v) => [1, 2, 2.5, 5].some((m) => Math.abs(v / (m * 10 ** Math.floor(Math.log10(v / m) + 1e-9)) - 1) < 1e-9);
+  // (v / m a power of ten for m = 1, 2, 2.5 or 5)
+  const r = rng(2), pow10 = (q) => Math.abs(q / 10 ** Math.round(Math.log10(q)) - 1) < 1e-9;
+  const nice = (v) => [1, 2, 2.5, 5].some((m) => pow10(v / m));
   for (let trial = 0; trial < 2000; ++trial) {
-    const scale = 10 ** (8 * r() - 4), lo = (r() - 0.5) * 10 * scale, hi = lo + scale * (0.01 + r()), dim = 30 + 300 * r(), space = r() < 0.5 ? 18 : 50;
+    const scale = 10 ** (8 * r() - 4), lo = (r() - 0.5) * 10 * scale, hi = lo + scale * (0.01 + r());
+    const dim = 30 + 300 * r(), space = r() < 0.5 ? 18 : 50;
     const { ticks, incr } = niceTicks(lo, hi, dim, space);
     const msg = JSON.stringify({ lo, hi, dim, space, ticks, incr });
     assert.ok(nice(incr), msg);
@@ -109,7 +112,8 @@ test('live chart: the ticks are the finest nice increment at least the spacing a
   assert.deepEqual(niceTicks(-19.408, 11.478, 47, 18), { ticks: [0], incr: 20 });
   assert.deepEqual(niceTicks(-1, 1, 47, 18), { ticks: [-1, 0, 1], incr: 1 });
   assert.deepEqual(niceTicks(-0.1925, 4.0418, 47, 18), { ticks: [0, 2, 4], incr: 2 });
-  assert.deepEqual(niceTicks(-0.3, 0.3, 47, 18), { ticks: [-0.25, 0, 0.25], incr: 0.25 }); // (no -0, no 0.30000000000000004)
+  // (no -0, no 0.30000000000000004)
+  assert.deepEqual(niceTicks(-0.3, 0.3, 47, 18), { ticks: [-0.25, 0, 0.25], incr: 0.25 });
   assert.deepEqual(niceTicks(1, 1, 47, 18), { ticks: [], incr: 0 });
 });
 
@@ -132,7 +136,10 @@ test('live chart: the lines are decimate.js\'s, each on its own scale, in its co
     [map[MAP.xMin], map[MAP.xMax], map[MAP.left], map[MAP.width]] = [xs[0], xs[n - 1], b[0], b[2]];
     [map[MAP.yMin], map[MAP.yMax], map[MAP.top], map[MAP.height]] = [io[IO.lo], io[IO.hi], b[1], b[3]];
     const m = columnLine(xs, ys[k], 0, n - 1, map, out), want = [[]];
-    for (let j = 0; j < m; j += 2) Number.isNaN(out[j]) ? want.push([]) : want[want.length - 1].push([out[j], out[j + 1]]);
+    for (let j = 0; j < m; j += 2) {
+      if (Number.isNaN(out[j])) want.push([]);
+      else want[want.length - 1].push([out[j], out[j + 1]]);
+    }
     assert.deepEqual(lines[k].paths, want, `series ${k}`);
     assert.equal(lines[k].style, SERIES[k].stroke);
     assert.equal(lines[k].width, SERIES[k].width ?? 1);
@@ -143,7 +150,8 @@ test('live chart: the lines are decimate.js\'s, each on its own scale, in its co
   for (const [k, gap] of [[0, [40]], [1, [80, 81]]]) {
     assert.equal(lines[k].paths.length, 2, `series ${k}`);
     const before = px(xs[gap[0] - 1]), after = px(xs[gap[gap.length - 1] + 1]);
-    assert.ok(lines[k].paths[0].every(([x]) => x <= before) && lines[k].paths[1].every(([x]) => x >= after), `series ${k}`);
+    const [one, two] = lines[k].paths;
+    assert.ok(one.every(([x]) => x <= before) && two.every(([x]) => x >= after), `series ${k}`);
   }
   assert.equal(lines[2].paths.length, 1);
 });
@@ -162,7 +170,8 @@ test('live chart: the cached tick labels are freshly formatted strings, a string
     c.draw(xs, ys, n);
     const texts = ctx.ops.filter((o) => o[0] === 'fillText').map((o) => o[1]);
     const want = [0, 1].flatMap((a) => {
-      const io = c.axes[a].io, t = niceTicks(io[IO.lo], io[IO.hi], io[IO.dim], a === 0 ? LAYOUT.xSpace : LAYOUT.ySpace).ticks;
+      const io = c.axes[a].io, space = a === 0 ? LAYOUT.xSpace : LAYOUT.ySpace;
+      const t = niceTicks(io[IO.lo], io[IO.hi], io[IO.dim], space).ticks;
       for (const v of t) seen[a].add(v);
       return t.map((v) => new Intl.NumberFormat('en-US').format(v));
     });
