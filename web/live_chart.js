@@ -208,16 +208,17 @@ export class LiveChart {
 
   /// Size the canvas to its element's width and the device pixel ratio; redraw.
   resize() {
-    const dpr = window.devicePixelRatio || 1, w = this.root.clientWidth || 360;
+    const dpr = window.devicePixelRatio || 1, w = this.root.clientWidth || 360; // (0 while hidden)
     if (w === this.cssWidth && dpr === this.dpr) return;
+    // (the ratio changes with the page's zoom or another screen: one listener per ratio)
+    if (dpr !== this.dpr)
+      matchMedia(`(resolution: ${dpr}dppx)`).addEventListener('change', () => this.resize(), { once: true });
     this.canvas.style.width = `${w}px`;
     this.canvas.style.height = `${LAYOUT.height}px`;
     this.canvas.width = Math.round(w * dpr);
     this.canvas.height = Math.round(LAYOUT.height * dpr);
     this.attach(this.canvas.getContext('2d'), w, dpr);
     if (this.last.count) this.draw(this.last.xs, this.last.ys, this.last.count);
-    // (the ratio changes with the page's zoom or another screen)
-    matchMedia(`(resolution: ${dpr}dppx)`).addEventListener('change', () => this.resize(), { once: true });
   }
 
   /// Draw on `ctx`: a canvas of `cssWidth` x LAYOUT.height CSS px at `dpr` device px per CSS px.
