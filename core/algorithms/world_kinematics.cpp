@@ -28,11 +28,18 @@ void worldPoseVelocityStep(const Model& model, Data& data, int i, const VecX& q,
     X0.r = B.r;
     return;
   }
-  // Any other joint: Joint::calc in body coordinates (RBDA Table 4.1 / 5.1's first loop).
+  // Any other joint: Joint::calc in body coordinates (RBDA Table 4.1 / 5.1's first loop). A
+  // free joint needs no motion subspace: S = 1, so vJ = qd (the body twist, body coordinates).
   Transform Xj;
-  MatS S;
-  Motion cJ, vJ;
-  J.calc(qi, qdi, Xj, S, cJ, vJ);
+  Motion vJ;
+  if (J.type == JointType::Free) {
+    Xj = J.transform(qi);
+    vJ = Eigen::Map<const Motion>(qdi);
+  } else {
+    MatS S;
+    Motion cJ;
+    J.calc(qi, qdi, Xj, S, cJ, vJ);
+  }
   const Transform Xup = Xj * Xt;
   Motion vb = vJ;  // body coordinates
   if (p < 0) {
