@@ -343,15 +343,14 @@ void Joint::calc(const double* q, const double* qd, Transform& Xj, MatS& S, Vec6
   }
 }
 
-void Joint::integrate(const double* q, const double* v, double dt, double* qout) const {
+void Joint::integrateQuaternion(const double* q, const double* v, double dt, double* qout) const {
   switch (type) {
-    case JointType::Fixed: return;
+    case JointType::Fixed:
     case JointType::Revolute:
     case JointType::Prismatic:
     case JointType::Universal:
     case JointType::Euler:
-      for (int k = 0; k < nq; ++k) qout[k] = q[k] + v[k] * dt;
-      return;
+      return integrate(q, v, dt, qout);  // (integrate's own case, in joint.hpp)
     case JointType::Spherical: {
       const Vec3 phi = Vec3(v[0], v[1], v[2]) * dt;
       Quat r = QuatCMap(q) * Quat(so3Exp(phi));

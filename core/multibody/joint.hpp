@@ -83,8 +83,14 @@ struct Joint {
   /// Equal to M transform(q).E^T and M Xj^T S of calc() up to rounding.
   EIGEN_ALWAYS_INLINE void rotateAxes(const double* q, Mat3& M, Vec3* s, const signed char* codes = nullptr) const;
 
-  /// qout = q (+) v*dt on the joint's configuration manifold (exponential map).
-  void integrate(const double* q, const double* v, double dt, double* qout) const;
+  /// qout = q (+) v*dt on the joint's configuration manifold (exponential map). Inline: the
+  /// coordinates of revolute, prismatic, universal and Euler joints just add up (Fixed: nq = 0);
+  /// a quaternion's exponential map (spherical, free) is integrateQuaternion's.
+  void integrate(const double* q, const double* v, double dt, double* qout) const {
+    if (type == JointType::Spherical || type == JointType::Free) return integrateQuaternion(q, v, dt, qout);
+    for (int k = 0; k < nq; ++k) qout[k] = q[k] + v[k] * dt;
+  }
+  void integrateQuaternion(const double* q, const double* v, double dt, double* qout) const;
   /// v such that q1 = q0 (+) v (the inverse of integrate with dt = 1).
   void difference(const double* q0, const double* q1, double* v) const;
   /// Right-trivialised tangent map used by the Lie-group RK4: given the tangent
