@@ -24,7 +24,23 @@
 #include "core/algorithms/kernel_types.hpp"
 #include "core/spatial/spatial.hpp"
 
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#endif
+
 namespace anthrodyn::kernels {
+
+/// IAp += K for two 6 x 6 column-major arrays (K 32-byte aligned): Eigen's packets natively;
+/// in wasm, where Eigen 3.4 has none, 18 f64x2 additions instead of 36 scalar ones (loads,
+/// adds and stores: about a third of the wasm shiftToParent). The same sums either way.
+EIGEN_ALWAYS_INLINE void addMat6(double* IAp, const double* K) {
+#if defined(__wasm_simd128__)
+  for (int k = 0; k < 36; k += 2)
+    wasm_v128_store(IAp + k, wasm_f64x2_add(wasm_v128_load(IAp + k), wasm_v128_load(K + k)));
+#else
+  Eigen::Map<Mat6>(IAp) += Eigen::Map<const Mat6, Eigen::Aligned32>(K);
+#endif
+}
 
 namespace scalar {
 
@@ -65,7 +81,7 @@ inline void shiftToParent(const double* Ia, const double* pa, const Vec3& d, dou
       K[6 * (3 + j) + i] = K[6 * i + 3 + j] = Ia[6 * (3 + j) + i] + H[j][i];  // B + H and its transpose
       K[6 * (3 + j) + 3 + i] = Ia[6 * (3 + j) + 3 + i];                        // C
     }
-  Eigen::Map<Mat6>(IAp) += Eigen::Map<const Mat6, Eigen::Aligned32>(K);
+  addMat6(IAp, K);
   const double f0 = pa[3], f1 = pa[4], f2 = pa[5];
   pAp[0] += pa[0] + d1 * f2 - d2 * f1;
   pAp[1] += pa[1] + d2 * f0 - d0 * f2;
@@ -96,7 +112,7 @@ inline void shiftLinearToParent(const Mat3& L, const Vec3& n, const Vec3& f, con
       K[6 * (3 + j) + i] = K[6 * i + 3 + j] = H[j][i];
       K[6 * (3 + j) + 3 + i] = L(i, j);
     }
-  Eigen::Map<Mat6>(IAp) += Eigen::Map<const Mat6, Eigen::Aligned32>(K);
+  addMat6(IAp, K);
   pAp[0] += n.x() + d1 * f.z() - d2 * f.y();
   pAp[1] += n.y() + d2 * f.x() - d0 * f.z();
   pAp[2] += n.z() + d0 * f.y() - d1 * f.x();
