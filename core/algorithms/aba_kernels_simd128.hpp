@@ -10,7 +10,8 @@
 // sum_l IA_l S_lk), two rows per instruction. shiftToParent stays scalar: a column-wise f64x2
 // version (X^T Ia X = (N^T X)^T, N = Ia X, with a 2 x 2-block transpose) was tried and ran
 // no faster than the nine cross products in a wasm micro-benchmark (0.8-1.0x), and lost the
-// exact symmetry of IA. Internal header: included by aba_kernels.hpp only.
+// exact symmetry of IA; only its final IAp += K is f64x2 (kernels::addMat6, aba_kernels.hpp).
+// Internal header: included by aba_kernels.hpp only.
 #pragma once
 
 #if !defined(__wasm_simd128__)
