@@ -10,7 +10,8 @@
 #
 # ANTHRODYN_WASM_SIMD (default ON since issue 17's measurement): compile the module and its
 # core with -msimd128 (128-bit WebAssembly SIMD: Chrome/Edge >= 91, Firefox >= 89, Safari >=
-# 16.4, Node >= 16), which turns on the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp.
+# 16.4, Node >= 16), which turns on the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp
+# and (-msse2, below) Eigen's own packets.
 # The cases that run them take 0.82-0.86 of the scalar build's time, the others 0.96-1.03
 # (docs/benchmarks.md "WASM against native"). A browser without SIMD cannot compile the
 # module: web/bridge.js checks first and says so. OFF builds the scalar module.
@@ -30,8 +31,25 @@ endforeach()
 option(ANTHRODYN_WASM_SIMD "Compile the WebAssembly module and its core with -msimd128" ON)
 set(ANTHRODYN_WASM_BASE_FLAGS -fwasm-exceptions)  # without SIMD: the scalar comparison build below
 set(ANTHRODYN_WASM_FLAGS ${ANTHRODYN_WASM_BASE_FLAGS})
+set(_wasm_simd_flags "")
 if(ANTHRODYN_WASM_SIMD)
-  list(APPEND ANTHRODYN_WASM_FLAGS -msimd128)
+  # Eigen's own SIMD in WebAssembly: Eigen 3.4 has no WebAssembly packets, but it has SSE2
+  # ones (Packet2d), and Emscripten compiles SSE2 intrinsics to 128-bit WebAssembly SIMD
+  # (emmintrin.h of its sysroot; most map 1:1). With -msse2 Eigen's fixed-size products, sums
+  # and dot products run two doubles at a time (docs/benchmarks.md "Eigen's SSE2 packets in
+  # WebAssembly"). What Eigen 3.4 expects of an x86 compiler, given here:
+  #  * compat/: an empty <mmintrin.h> (Eigen includes it; Emscripten has none and clang's own
+  #    refuses off x86) and <emmintrin.h> with _mm_set1_pd kept out of a load-folding bug of
+  #    LLVM 14's WebAssembly back end (the header says what it is);
+  #  * -fgnuc-version=6.3: clang reports GCC 4.2, and for GCC < 6.3 Eigen computes pmin/pmax
+  #    of packets with x86 inline assembly; from 6.3 on with the _mm_min_pd intrinsic;
+  #  * __asm__(...) empty: from GCC 6 on Eigen's matrix-product kernel (GEBP) adds empty
+  #    register-allocation hints, __asm__("" : "+x,m"(A0)), which have no meaning off x86 and
+  #    no effect on the result. Nothing else this build compiles uses __asm__ (Emscripten's
+  #    headers only in __REDIR, for 64-bit time_t, which they do not enable).
+  set(_wasm_simd_flags -msimd128 -msse2 -I${CMAKE_CURRENT_SOURCE_DIR}/compat -fgnuc-version=6.3 "-D__asm__(...)="
+    -fno-slp-vectorize)
+  list(APPEND ANTHRODYN_WASM_FLAGS ${_wasm_simd_flags})
 endif()
 
 # Header-only dependencies by include path, not by their imported targets: Debian's
@@ -94,9 +112,9 @@ set_target_properties(anthrodyn_wasm_mt PROPERTIES EXCLUDE_FROM_ALL ON)
 # scripts/bench.sh): the same core library and flags as the module above (-O3,
 # -fwasm-exceptions, no pthreads), as a plain Node program (ENVIRONMENT=node, not
 # MODULARIZE): `node anthrodyn_portable_bench.js [--quick]`. Not part of `all`.
-# anthrodyn_portable_bench_scalar: the same with the core recompiled without -msimd128 (no
-# f64x2 kernels, no auto-vectorisation; Eigen 3.4.0 has no WASM SIMD packet path either way),
-# to see what 128-bit SIMD buys the module.
+# anthrodyn_portable_bench_scalar: the same with the core recompiled without -msimd128 and
+# -msse2 (no f64x2 kernels, no Eigen packets, no auto-vectorisation), to see what 128-bit SIMD
+# buys the module.
 # The repository's package.json says "type": "module"; this CommonJS program needs the
 # build directory to say otherwise (anthrodyn.mjs is an ES module by its suffix either way).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/package.json "{ \"type\": \"commonjs\" }\n")
@@ -112,7 +130,9 @@ set_target_properties(anthrodyn_portable_bench PROPERTIES SUFFIX ".js")
 target_link_options(anthrodyn_portable_bench PRIVATE ${_bench_link_flags})
 
 set(_bench_scalar_link_flags ${_bench_link_flags})
-list(REMOVE_ITEM _bench_scalar_link_flags -msimd128)
+if(_wasm_simd_flags)
+  list(REMOVE_ITEM _bench_scalar_link_flags ${_wasm_simd_flags})
+endif()
 anthrodyn_wasm_core(anthrodyn_core_wasm_scalar "${ANTHRODYN_WASM_BASE_FLAGS}" EXCLUDE_FROM_ALL)
 add_executable(anthrodyn_portable_bench_scalar EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/native-bench/portable/bench.cpp)
 target_link_libraries(anthrodyn_portable_bench_scalar PRIVATE anthrodyn_core_wasm_scalar)
@@ -121,7 +141,8 @@ set_target_properties(anthrodyn_portable_bench_scalar PROPERTIES SUFFIX ".js")
 target_link_options(anthrodyn_portable_bench_scalar PRIVATE ${_bench_scalar_link_flags})
 
 # The -msimd128 kernels of core/algorithms/aba_kernels_simd128.hpp against the scalar
-# reference (kernels::scalar), in WebAssembly (issue 17; tests/web/kernels_check.cpp):
+# reference (kernels::scalar), and Eigen's products on its SSE2 packets against plain loops,
+# in WebAssembly (issue 17; tests/web/kernels_check.cpp):
 # header-only, a plain Node program like the harness above, run by `scripts/web.sh test`.
 # Not part of `all`.
 add_executable(anthrodyn_kernels_check EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/web/kernels_check.cpp)

@@ -23,6 +23,13 @@
 // for ma = 0..3 with a random rotation and offset, error relative to the magnitude of the
 // terms, max (|Dp| + |K_l| |L| |K_l|^T + |K| |sigma^-1| |K|^T), K_l = [rx; 1], |L| =
 // |E|^T |Sl| |E|.
+//
+// Eigen's own products on its SSE2 packets (the SIMD build compiles Eigen with -msse2,
+// wasm/CMakeLists.txt): a result written back over its operand, t = R v; v = t, against plain
+// loops, for the fixed sizes where a packet and a scalar tail meet (3) and a whole number of
+// packets (2, 6). Without wasm/compat/emmintrin.h, LLVM 14's WebAssembly back end stores t's
+// tail before it loads the operand for t's packet (docs/benchmarks.md "Eigen's SSE2 packets in
+// WebAssembly"), and this check fails.
 #if !defined(__wasm_simd128__)
 #error "kernels_check.cpp checks the -msimd128 kernels: compile it with -msimd128"
 #endif
@@ -225,6 +232,40 @@ void checkJointToParent() {
   w.report();
 }
 
+/// out = R in, written back over in (the pattern reduce.cpp and ground_reaction.cpp have).
+/// noinline: the product is compiled as a function of its own, as in the core.
+template <int N>
+__attribute__((noinline)) void productInPlace(const Eigen::Matrix<double, N, N>& R, Eigen::Matrix<double, N, 1>& v) {
+  const Eigen::Matrix<double, N, 1> t = R * v;
+  v = t;
+}
+template <int N>
+__attribute__((noinline)) void productInPlaceDirect(const Eigen::Matrix<double, N, N>& R,
+                                                    Eigen::Matrix<double, N, 1>& v) {
+  v = R * v;  // Eigen evaluates a product into a temporary first (it assumes aliasing)
+}
+
+template <int N>
+void checkEigenInPlace() {
+  Worst w{"Eigen R v written back, N = " + std::to_string(N)};
+  for (int t = 0; t < kTrials; ++t) {
+    Eigen::Matrix<double, N, N> R;
+    Eigen::Matrix<double, N, 1> v, ref, a, b;
+    for (int i = 0; i < N * N; ++i) R.data()[i] = U(rng);
+    for (int i = 0; i < N; ++i) v[i] = U(rng);
+    for (int i = 0; i < N; ++i) {
+      ref[i] = 0.0;
+      for (int k = 0; k < N; ++k) ref[i] += R(i, k) * v[k];
+    }
+    a = v;
+    productInPlace<N>(R, a);
+    b = v;
+    productInPlaceDirect<N>(R, b);
+    w.add(std::max(relErr(a.data(), ref.data(), N), relErr(b.data(), ref.data(), N)));
+  }
+  w.report();
+}
+
 }  // namespace
 
 int main() {
@@ -238,6 +279,15 @@ int main() {
               "simd128 ones: %s\n",
               dispatched ? "yes" : "NO");
   if (!dispatched) ++failures;
+#ifdef EIGEN_VECTORIZE_SSE2
+  std::printf("Eigen's SSE2 packets: yes\n");
+#else
+  std::printf("Eigen's SSE2 packets: NO (the SIMD build compiles Eigen with -msse2)\n");
+  ++failures;
+#endif
+  checkEigenInPlace<2>();
+  checkEigenInPlace<3>();
+  checkEigenInPlace<6>();
   checkProjection<1, true>();
   checkProjection<2, true>();
   checkProjection<3, true>();
