@@ -47,8 +47,7 @@ if(ANTHRODYN_WASM_SIMD)
   #    register-allocation hints, __asm__("" : "+x,m"(A0)), which have no meaning off x86 and
   #    no effect on the result. Nothing else this build compiles uses __asm__ (Emscripten's
   #    headers only in __REDIR, for 64-bit time_t, which they do not enable).
-  set(_wasm_simd_flags -msimd128 -msse2 -I${CMAKE_CURRENT_SOURCE_DIR}/compat -fgnuc-version=6.3 "-D__asm__(...)="
-    -fno-slp-vectorize)
+  set(_wasm_simd_flags -msimd128 -msse2 -I${CMAKE_CURRENT_SOURCE_DIR}/compat -fgnuc-version=6.3 "-D__asm__(...)=")
   list(APPEND ANTHRODYN_WASM_FLAGS ${_wasm_simd_flags})
 endif()
 
@@ -93,6 +92,15 @@ endfunction()
 # Emscripten 3.1.6's Node code path uses __dirname, which ES modules lack, so Node callers
 # pass `wasmBinary` (read with fs) to the factory instead (see tests/web/node/).
 anthrodyn_wasm_core(anthrodyn_core_wasm "${ANTHRODYN_WASM_FLAGS}")
+# LLVM 14's SLP vectorizer builds splats of just-loaded values from plain scalar code too, and
+# in reduce.cpp under -msse2 one of them comes out after a store to its address (a welded
+# body's Xtree = Xtree * Xr read its own new z; the Node test of a lock found it). That file
+# runs once per lock change, so it goes without the SLP vectorizer; everywhere else it stays
+# (without it the stand of 100 humans steps 4-5 % slower in the browser). docs/benchmarks.md
+# "Eigen's SSE2 packets in WebAssembly".
+if(ANTHRODYN_WASM_SIMD)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/core/multibody/reduce.cpp PROPERTIES COMPILE_OPTIONS -fno-slp-vectorize)
+endif()
 anthrodyn_wasm_module(anthrodyn_wasm anthrodyn_core_wasm anthrodyn "${ANTHRODYN_WASM_FLAGS}" -sENVIRONMENT=web)
 
 # anthrodyn_wasm_mt (anthrodyn-mt.mjs, .wasm, .worker.js): the same module with threads, for
