@@ -12,8 +12,8 @@
 # core with -msimd128 (128-bit WebAssembly SIMD: Chrome/Edge >= 91, Firefox >= 89, Safari >=
 # 16.4, Node >= 16), which turns on the f64x2 kernels of core/algorithms/aba_kernels_simd128.hpp
 # and (-msse2, below) Eigen's own packets.
-# The cases that run them take 0.82-0.86 of the scalar build's time, the others 0.96-1.03
-# (docs/benchmarks.md "WASM against native"). A browser without SIMD cannot compile the
+# The cases that run them took 0.82-0.86 of the scalar build's time, the others 0.96-1.03,
+# before Eigen's packets (docs/benchmarks.md "WASM against native"). A browser without SIMD cannot compile the
 # module: web/bridge.js checks first and says so. OFF builds the scalar module.
 
 file(GLOB_RECURSE _core_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/core/*.cpp)
@@ -99,7 +99,8 @@ anthrodyn_wasm_core(anthrodyn_core_wasm "${ANTHRODYN_WASM_FLAGS}")
 # (without it the stand of 100 humans steps 4-5 % slower in the browser). docs/benchmarks.md
 # "Eigen's SSE2 packets in WebAssembly".
 if(ANTHRODYN_WASM_SIMD)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/core/multibody/reduce.cpp PROPERTIES COMPILE_OPTIONS -fno-slp-vectorize)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/core/multibody/reduce.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-slp-vectorize)
 endif()
 anthrodyn_wasm_module(anthrodyn_wasm anthrodyn_core_wasm anthrodyn "${ANTHRODYN_WASM_FLAGS}" -sENVIRONMENT=web)
 

@@ -9,9 +9,9 @@
 // the store of t[2] into v[2] is emitted before v[2] is loaded for the packet of t[0..1], which
 // then reads the new value (the 3 x 3 product with Eigen's Packet2d: x and y wrong, z right).
 // Eigen broadcasts every scalar operand of its packet products with pset1 = _mm_set1_pd, so
-// the error reached the reduced model (a welded body's Xtree) and the mocap ground reactions.
+// the error reached the mocap ground reactions (the levelled sole points, sole = Rt sole).
 // The empty asm statement makes the splat's operand a value the back end cannot see as a load,
-// so it emits f64.load + f64x2.splat in program order (one instruction more, no extra memory access).
+// so it emits f64.load + f64x2.splat in program order (one instruction more, the same loads).
 #pragma once
 
 #define _mm_set1_pd anthrodyn_emscripten_mm_set1_pd
