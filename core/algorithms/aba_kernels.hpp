@@ -31,8 +31,11 @@
 namespace anthrodyn::kernels {
 
 /// IAp += K for two 6 x 6 column-major arrays (K 32-byte aligned): Eigen's packets natively;
-/// in wasm, where Eigen 3.4 has none, 18 f64x2 additions instead of 36 scalar ones (loads,
-/// adds and stores: about a third of the wasm shiftToParent). The same sums either way.
+/// in wasm 18 f64x2 additions written out. Eigen 3.4 has no wasm packets of its own, and
+/// without them this += was 36 scalar ones (loads, adds and stores: about a third of the wasm
+/// shiftToParent); the SIMD build now also gives Eigen SSE2 packets (wasm/CMakeLists.txt), which
+/// would make Eigen's += f64x2 as well: the written-out form is kept, not re-measured against
+/// it. The same sums either way.
 EIGEN_ALWAYS_INLINE void addMat6(double* IAp, const double* K) {
 #if defined(__wasm_simd128__)
   for (int k = 0; k < 36; k += 2)
