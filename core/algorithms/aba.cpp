@@ -15,7 +15,10 @@ void abaFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q,
     return p < 0 ? nullptr : W + (p - b);
   };
   // Pass 1 (root to leaves): poses, S, velocities, velocity-product accelerations, IA = I, pA.
-  for (int i = b; i < e; ++i) velocityStep(model, data.joint_code[i], W[i - b], parentOf(i), i, q, v, a0);
+  for (int i = b; i < e; ++i) {
+    W[i - b].rigid = false;  // (the scratch may hold hybridDynamics' flags)
+    velocityStep(model, data.joint_code[i], W[i - b], parentOf(i), i, q, v, a0);
+  }
   if (fext) externalForceStep(model, W, b, e, *fext);
   // Pass 2 (leaves to root): articulated-body inertias IA and bias forces pA.
   for (int i = e - 1; i >= b; --i) {

@@ -40,19 +40,14 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
               m[2] * v[0] + m[5] * v[1] + m[8] * v[2]);
 }
 
-/// IA = the rigid-body inertia I (body coordinates, about the body origin) in the body's
+/// The rigid-body inertia I (body coordinates, about the body origin) in the body's
 /// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
-/// [Ibar'  [h']x; [h']x^T  m 1] with Ibar' = R Ibar R^T, h' = R h. Also returns Ibar', h'.
-/// principal (ArticulatedJointCode): Ibar = diag(l) and h = (0, 0, h_z), as for a segment in
-/// its principal axes with its centre of mass on the long axis, so R Ibar = R diag(l) (9
+/// Ibar' = R Ibar R^T into Ib and h' = R h into h (m is unchanged). principal
+/// (ArticulatedJointCode): Ibar = diag(l) and h = (0, 0, h_z), as for a segment in its
+/// principal axes with its centre of mass on the long axis, so R Ibar = R diag(l) (9
 /// products, not 27) and h' = h_z R e_z (3, not 9); the same sums without their zero terms.
-/// Always inlined: out of line (GCC's choice for this size), each of the 15 calls made pass 1
-/// spill and reload its live vector registers, all caller-saved in the x86-64 ABI (callgrind).
-EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, bool principal, const Mat3& Rm, Mat6& IA, Mat3& Ib,
-                                          Vec3& h) {
-  // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
+EIGEN_ALWAYS_INLINE void alignedInertia(const Inertia& I, bool principal, const Mat3& Rm, Mat3& Ib, Vec3& h) {
   const Mat3 R = Rm;
-  const double m = I.m;
   Mat3 T;  // R Ibar
   if (principal) {
     h = I.h.z() * R.col(2);
@@ -62,13 +57,16 @@ EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, bool principal, cons
     h = mul(R, I.h);
     for (int j = 0; j < 3; ++j) T.col(j) = mul(R, Ibar.col(j));
   }
-  double x[3][3];
   for (int j = 0; j < 3; ++j)
     for (int k = j; k < 3; ++k)  // T R^T, symmetric: upper triangle, mirrored
-      x[j][k] = x[k][j] = T(j, 0) * R(k, 0) + T(j, 1) * R(k, 1) + T(j, 2) * R(k, 2);
+      Ib(j, k) = Ib(k, j) = T(j, 0) * R(k, 0) + T(j, 1) * R(k, 1) + T(j, 2) * R(k, 2);
+}
+
+/// The 6 x 6 matrix [Ib  [h]x; [h]x^T  m 1] of a rigid-body inertia (RBDA eq. 2.63) into IA.
+EIGEN_ALWAYS_INLINE void inertiaMatrix(double m, const Mat3& Ib, const Vec3& h, Mat6& IA) {
   double* a = IA.data();
   for (int j = 0; j < 3; ++j)
-    for (int k = 0; k < 3; ++k) Ib(j, k) = a[6 * k + j] = x[j][k];
+    for (int k = 0; k < 3; ++k) a[6 * k + j] = Ib(j, k);
   const double hx = h.x(), hy = h.y(), hz = h.z();
   // [h]x (rows 0..2, columns 3..5) and its transpose (rows 3..5, columns 0..2)
   a[18] = 0.0, a[19] = hz, a[20] = -hy;
@@ -80,6 +78,21 @@ EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, bool principal, cons
   a[21] = m, a[22] = 0.0, a[23] = 0.0;
   a[27] = 0.0, a[28] = m, a[29] = 0.0;
   a[33] = 0.0, a[34] = 0.0, a[35] = m;
+}
+
+/// IA = the rigid-body inertia I in the body's tree-aligned frame (alignedInertia, then
+/// inertiaMatrix); also returns Ibar' and h'. Always inlined: out of line (GCC's choice for
+/// this size), each of the 15 calls made pass 1 spill and reload its live vector registers, all
+/// caller-saved in the x86-64 ABI (callgrind).
+EIGEN_ALWAYS_INLINE void inertiaToAligned(const Inertia& I, bool principal, const Mat3& R, Mat6& IA, Mat3& Ib,
+                                          Vec3& h) {
+  // Locals first, stores last: IA may alias nothing, but the compiler cannot know that.
+  Mat3 Ibl;
+  Vec3 hl;
+  alignedInertia(I, principal, R, Ibl, hl);
+  inertiaMatrix(I.m, Ibl, hl, IA);
+  Ib = Ibl;
+  h = hl;
 }
 
 /// velocityStep for any other joint (and a tree root): Joint::calc in body coordinates,
@@ -103,6 +116,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
     const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
     B.a = Xup.apply(a0);  // world -> root body
     B.IA = I.matrix();
+    if (B.rigid) B.Ic = I;
   } else {
     // Xup = Xj Xtree = (E, r): body axes in the parent E^T, body origin r in parent coordinates.
     const Mat3 E = code.tree_rotation ? Mat3(Xj.E * Xt.E) : Xj.E;
@@ -117,6 +131,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
     Mat3 Ib;
     Vec3 h;
     inertiaToAligned(I, code.principal, B.R, B.IA, Ib, h);
+    if (B.rigid) B.Ic.m = I.m, B.Ic.h = h, B.Ic.Ibar = Ib;
   }
   B.pA = crossForce(B.v, B.IA * B.v);  // pA = v x* I v (- f_ext: externalForceStep)
 }
@@ -124,14 +139,16 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
 /// Pass 1 for body i (RBDA Table 7.1, first loop) in its tree-aligned frame; B is its scratch
 /// entry, P its parent's (nullptr for a tree root), code its Data::joint_code. Fills B.R, B.d
 /// (pose), B.S (6 x nv), B.n, B.angular, B.ball, B.v = v_p (moved to this origin) + S qd,
-/// B.c = c_J + v x vJ, B.IA = I_i and B.pA = v x* I v (externalForceStep subtracts f_ext). A root's frame is its own body
-/// frame (R = 1; S, v, c as the joint gives them), and B.a = the gravity offset a0 in it
-/// (pass 3 starts from it).
+/// B.c = c_J + v x vJ, B.IA = I_i (B.rigid, set by the caller: B.Ic = I_i instead) and
+/// B.pA = v x* I v (externalForceStep subtracts f_ext). A root's frame is its own body frame
+/// (R = 1; S, v, c as the joint gives them), and B.a = the gravity offset a0 in it (pass 3
+/// starts from it).
 ///   Revolute, universal, Euler joints: the axes come out of the rotation chain that gives
 ///   the pose (Joint::rotateAxes), S_k = [s_k; 0], c_J = sum_{k<l} qd_k qd_l s_k x s_l.
 ///   Other joints: Joint::calc in body coordinates, rotated to the root's axes.
 inline void velocityStep(const Model& model, const ArticulatedJointCode& code, ArticulatedBody& B,
                          const ArticulatedBody* P, int i, const VecX& q, const VecX& v, const Motion& a0) {
+  // (B.rigid is the caller's: hybridFactorGroup's, false in aba)
   const Joint& J = model.joints[i];
   const Transform& Xt = model.Xtree[i];
   const Inertia& I = model.inertia[i];
@@ -169,7 +186,12 @@ inline void velocityStep(const Model& model, const ArticulatedJointCode& code, A
     B.c.tail<3>() = cross(vl, w);
     Mat3 Ib;
     Vec3 h;
-    inertiaToAligned(I, code.principal, B.R, B.IA, Ib, h);
+    if (B.rigid) {  // the ten numbers only (rigidCompositeToParent)
+      alignedInertia(I, code.principal, B.R, Ib, h);
+      B.Ic.m = I.m, B.Ic.h = h, B.Ic.Ibar = Ib;
+    } else {
+      inertiaToAligned(I, code.principal, B.R, B.IA, Ib, h);
+    }
     const Vec3 nI = mul(Ib, wi) + cross(h, vl), fI = I.m * vl - cross(h, wi);  // I v
     B.pA.head<3>() = cross(wi, nI) + cross(vl, fI);                             // v x* I v
     B.pA.tail<3>() = cross(wi, fI);
@@ -293,6 +315,48 @@ EIGEN_ALWAYS_INLINE void rigidToParent(const ArticulatedBody& B, ArticulatedBody
   alignas(16) double pa[6];
   kernels::inertiaApply(B.IA.data(), B.c.data(), B.pA.data(), pa);
   kernels::shiftToParent(B.IA.data(), pa, B.d, P.IA.data(), P.pA.data());
+}
+
+/// A rigid-body inertia about a point at d from the parent's origin (same axes) re-expressed
+/// about the parent's origin (RBDA eq. 2.68 inverse with E = 1, Inertia::transformedToParent):
+/// h' = h + m d, Ibar' = Ibar - [d]x [h]x - [h']x [d]x, and with [a]x [b]x = b a^T - (a . b) 1,
+///     Ibar' = Ibar - (h d^T + d h^T + m d d^T) + (2 d . h + m d . d) 1
+/// (symmetric: upper triangle, mirrored).
+EIGEN_ALWAYS_INLINE void shiftedInertia(const Inertia& I, const Vec3& d, double& m, Mat3& Ib, Vec3& h) {
+  m = I.m;
+  const Vec3 h0 = I.h;
+  const double s = 2.0 * d.dot(h0) + m * d.dot(d);
+  for (int j = 0; j < 3; ++j)
+    for (int k = j; k < 3; ++k) {
+      const double x = I.Ibar(j, k) - (h0[j] * d[k] + d[j] * h0[k] + m * d[j] * d[k]);
+      Ib(j, k) = Ib(k, j) = j == k ? x + s : x;
+    }
+  h = h0 + m * d;
+}
+
+/// Pass 2 for a rigid body (B.rigid: hybrid dynamics with every DOF of its subtree prescribed,
+/// so the subtree's articulated inertia is the composite rigid-body inertia Ic, RBDA sec. 9.2
+/// with n = 0 all the way down): pa = pA + Ic c, then Ic moves to the parent's origin
+/// (shiftedInertia) and is added to the parent's Ic (a rigid parent: ten numbers, not 36) or
+/// to its IA as a 6 x 6; pA_p += X^T pa = [n + d x f; f]. The same sums as rigidToParent on the
+/// 6 x 6 form, in a different order.
+EIGEN_ALWAYS_INLINE void rigidCompositeToParent(const ArticulatedBody& B, ArticulatedBody& P) {
+  const Force pa = B.pA + B.Ic.apply(B.c);
+  double m;
+  Mat3 Ib;
+  Vec3 h;
+  shiftedInertia(B.Ic, B.d, m, Ib, h);
+  if (P.rigid) {
+    P.Ic.m += m;
+    P.Ic.h += h;
+    P.Ic.Ibar += Ib;
+  } else {
+    alignas(32) Mat6 K;
+    inertiaMatrix(m, Ib, h, K);
+    kernels::addMat6(P.IA.data(), K.data());
+  }
+  P.pA.head<3>() += pa.head<3>() + cross(B.d, pa.tail<3>());
+  P.pA.tail<3>() += pa.tail<3>();
 }
 
 /// Pass 2 for a free root (S = 1 in its own frame): U = D = IA, u = tau - pA; keeps the

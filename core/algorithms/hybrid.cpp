@@ -1,16 +1,23 @@
 #include "core/algorithms/hybrid.hpp"
 
+#include <limits>
+
 #include "core/algorithms/aba_steps.hpp"
 #include "core/multibody/dispatch.hpp"
 
 namespace anthrodyn {
 
+namespace {
+/// ws.tau of a prescribed DOF whose force was not asked for (hybridDynamics, torques = false).
+const double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
+
 HybridWorkspace::HybridWorkspace(const Model& model) : qdd(VecX::Zero(model.nv)), tau(VecX::Zero(model.nv)) {}
 
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext) {
-  hybridDynamics(model, data, ws, q, v, tau, qdd_des, prescribed, fext, gravityOffset(model));
+                    const ExternalForces* fext, bool torques) {
+  hybridDynamics(model, data, ws, q, v, tau, qdd_des, prescribed, fext, gravityOffset(model), torques);
 }
 
 namespace detail {
@@ -23,6 +30,16 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     const int p = model.parent[i];
     return p < 0 ? nullptr : W + (p - b);
   };
+  // Which subtrees move rigidly with their parent (B.rigid: every DOF in them prescribed):
+  // a body's own DOFs, then leaves to root, a body that is not rigid makes its parent not.
+  for (int i = b; i < e; ++i) {
+    const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
+    bool all = true;
+    for (int k = 0; k < nvi; ++k) all = all && prescribed[k0 + k];
+    W[i - b].rigid = all;
+  }
+  for (int i = e - 1; i > b; --i)
+    if (!W[i - b].rigid && model.parent[i] >= b) W[model.parent[i] - b].rigid = false;
   // Pass 1 (root to leaves): kinematics and bias forces as in aba, and the prescribed
   // accelerations folded into the velocity-product term, c'_i = c_i + S_P qdd_P (RBDA
   // sec. 9.2). S's columns are reordered: force DOFs first (B.n of them), then the
@@ -56,7 +73,11 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     ArticulatedBody& B = W[i - b];
     ArticulatedBody* P = parentOf(i);
     const int k0 = model.idx_v[i];
-    if (B.n == 0) {  // every DOF prescribed (or a weld): the whole IA rides on the parent
+    if (B.rigid) {  // the whole subtree prescribed: its composite rigid-body inertia rides on the parent
+      if (P) detail::rigidCompositeToParent(B, *P);
+      continue;
+    }
+    if (B.n == 0) {  // every DOF prescribed (or a weld), not all below: the whole IA rides on the parent
       if (P) detail::rigidToParent(B, *P);
       continue;
     }
@@ -78,7 +99,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
 
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext, const Motion& a0) {
+                    const ExternalForces* fext, const Motion& a0, bool torques) {
   // One group of whole trees at a time through all passes, in each tree's reference frame,
   // per-body state in its thread's scratch (entry i - b for body i), as in aba().
   const int groups = static_cast<int>(data.groups.size()) - 1;
@@ -97,6 +118,17 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
         ArticulatedBody& B = W[i - b];
         const ArticulatedBody* P = parentOf(i);
         const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
+        if (B.rigid) {  // every DOF prescribed here and below: only tau_P = S_P^T (Ic a + pA) to find
+          for (int k = 0; k < nvi; ++k) ws.qdd[k0 + k] = qdd_des[k0 + k];
+          if (!torques) {  // nothing below needs this body's acceleration
+            for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = kNotComputed;
+            continue;
+          }
+          detail::startAcceleration(B, P);
+          const Force f = B.Ic.apply(B.a) + B.pA;
+          for (int k = 0; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+          continue;
+        }
         detail::startAcceleration(B, P);  // a' = X a_p + c' (a root: a0 in its frame + c')
         if (!P && B.n == 6 && model.joints[i].type == JointType::Free) {
           detail::forwardStepFreeRoot(B, ws.qdd.data() + k0);

@@ -50,7 +50,7 @@ void PrescribedDynamics::setSolver(AccelerationSolver solver, int max_prescribed
 }
 
 int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX& v, const DofTargets& targets,
-                                   const ExternalForces* fext, double t) {
+                                   const ExternalForces* fext, double t, bool torques) {
   const int m = targets.prescribedCount();
   LagrangeDynamics* lag = fd_.lagrange();
   if (m == 0) {
@@ -60,7 +60,8 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
   } else if (solver_ == AccelerationSolver::Hybrid) {
     switch (fd_.algorithm()) {
       case Algorithm::ABA:
-        hybridDynamics(model, fd_.data(), hybrid_, q, v, targets.tau, targets.qdd, targets.prescribed, fext);
+        hybridDynamics(model, fd_.data(), hybrid_, q, v, targets.tau, targets.qdd, targets.prescribed, fext,
+                       torques);
         qdd_ = hybrid_.qdd;
         tau_ = hybrid_.tau;
         break;

@@ -63,11 +63,14 @@ class PrescribedDynamics {
   /// Accelerations qdd() and generalized forces tau() of every DOF (prescribed DOFs: the
   /// desired acceleration exactly, and the force they need) at the state (q, v), with fext
   /// (nbodies, body coordinates) or nullptr, at time t (Lagrange trajectory constraints).
+  /// torques = false: the forces of prescribed DOFs are not asked for (an integrator's inner
+  /// stage); the ABA route then leaves tau() NaN at DOFs of wholly prescribed subtrees
+  /// (hybridDynamics), the others compute them anyway. Accelerations are the same.
   /// Returns the number of prescribed DOFs. No allocation after the first call.
   /// Throws std::runtime_error from the test-force solver (more prescribed DOFs than its
   /// capacity, or a prescribed DOF without inertia).
   int operator()(const Model& model, const VecX& q, const VecX& v, const DofTargets& targets,
-                 const ExternalForces* fext = nullptr, double t = 0.0);
+                 const ExternalForces* fext = nullptr, double t = 0.0, bool torques = true);
 
   const VecX& qdd() const { return qdd_; }
   const VecX& tau() const { return tau_; }

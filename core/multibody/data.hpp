@@ -47,7 +47,10 @@ struct ArticulatedBody {  // (field order: pass 1's outputs first, then pass 2's
   Motion v = Motion::Zero();  ///< velocity (pass 1)
   Motion c = Motion::Zero();  ///< velocity-product acceleration (S-dot qd); hybrid: + S_P qdd_P
   Motion a = Motion::Zero();  ///< acceleration, with the gravity offset (pass 3)
-  Mat6 IA = Mat6::Zero();     ///< articulated-body inertia
+  Mat6 IA = Mat6::Zero();     ///< articulated-body inertia (not used when `rigid`)
+  /// rigid: the composite rigid-body inertia of the body and its subtree (about its origin,
+  /// root axes), in place of IA
+  Inertia Ic;
   Force pA = Force::Zero();   ///< articulated-body bias force
   double S[36] = {};          ///< 6 x n motion subspace (hybrid: the force columns first)
   double U[36] = {};          ///< 6 x n: IA S
@@ -59,6 +62,10 @@ struct ArticulatedBody {  // (field order: pass 1's outputs first, then pass 2's
   /// aba_steps.hpp (ballBackwardStep, ballForwardStep) and keep U = [W = A^-1 B, s^-1], Dinv = A^-1, u = t there.
   bool ball = false;
   int col[6] = {};            ///< hybrid: joint column of S's column k (force columns, then prescribed)
+  /// hybrid: every DOF of this body's subtree is prescribed (or welded), so the subtree moves
+  /// as one rigid body relative to the parent's motion: pass 2 keeps its composite inertia in
+  /// the ten numbers of Ic, not a 6 x 6 IA (aba_steps.hpp rigidCompositeToParent). aba: false.
+  bool rigid = false;
 };
 
 /// Per-body constants of pass 1 of aba and hybridDynamics, taken from the Model when Data is

@@ -217,9 +217,10 @@ struct Simulator::Impl {
   }
 
   /// One prescribed-dynamics solve with the current targets; returns the prescribed count.
-  int solve(const VecX& qs, const VecX& vs, double ts, const ExternalForces* fe) {
+  /// torques = false: the prescribed DOFs' forces are not needed (PrescribedDynamics).
+  int solve(const VecX& qs, const VecX& vs, double ts, const ExternalForces* fe, bool torques = true) {
     ++solves_step;
-    return red->dynamics(red->r.model, qs, vs, red->targets, fe, ts);
+    return red->dynamics(red->r.model, qs, vs, red->targets, fe, ts, torques);
   }
 
   /// Forward dynamics of the reduced model at one integrator stage (time ts).
@@ -231,14 +232,16 @@ struct Simulator::Impl {
     if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
     const int candidates = limits_on ? s.limits.engage(s.r.model, qs, vs, limitT(), s.targets) : 0;
     const ExternalForces* fe = reducedExternalForces(qs, vs, record, with_contact);
-    int m = solve(qs, vs, ts, fe);
+    // The joint forces are outputs of the recorded stage only; a limit's pivot reads its own.
+    const bool torques = record || candidates > 0;
+    int m = solve(qs, vs, ts, fe, torques);
     // A limit can only push, a released one must not leave faster than its law: flip one
     // violator and solve again until none is left (least-index pivoting, limits.hpp; the
     // cap only guards against cycling on rounding).
     for (int p = 0; p < 4 * candidates && s.limits.pivot(s.dynamics.qdd(), s.dynamics.tau(), s.targets); ++p)
       m = solve(qs, vs, ts, fe);
     checkFinite(s.dynamics.qdd(), "dynamics gave a non-finite acceleration");
-    checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
+    if (torques) checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
     a = s.dynamics.qdd();
     if (record) out.record(s.r, a, s.dynamics.tau(), m);
     return fe;
