@@ -35,6 +35,7 @@ std::vector<char> Controls::lockedMask() const {
 
 int controlAccelerations(const Controls& controls, const ReducedModel& r, const VecX& q, const VecX& v, double t,
                          double T, DofTargets& out) {
+  const double kd = 2.0 / T, kp = 1.0 / (T * T), kv = 1.0 / T;  // the laws' gains, divided once
   for (int k = 0; k < r.model.nv; ++k) {
     const int d = r.vmap[k];
     out.tau[k] = 0.0;
@@ -50,7 +51,7 @@ int controlAccelerations(const Controls& controls, const ReducedModel& r, const 
         break;
       case ControlMode::Velocity:  // first order: v -> v* with time constant T
         out.prescribed[k] = 1;
-        out.qdd[k] = (controls.target[d] - v[k]) / T;
+        out.qdd[k] = (controls.target[d] - v[k]) * kv;
         break;
       case ControlMode::Angle: {  // critically damped: e'' + 2/T e' + e/T^2 = 0
         double qd = controls.target[d], vd = 0.0, add = 0.0;
@@ -63,7 +64,7 @@ int controlAccelerations(const Controls& controls, const ReducedModel& r, const 
           add = (fp - 2.0 * f0 + fm) / (h * h);
         }
         out.prescribed[k] = 1;
-        out.qdd[k] = add + (2.0 / T) * (vd - v[k]) + (qd - q[r.coordinate[k]]) / (T * T);
+        out.qdd[k] = add + kd * (vd - v[k]) + (qd - q[r.coordinate[k]]) * kp;
         break;
       }
     }

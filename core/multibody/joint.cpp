@@ -40,21 +40,35 @@ Quat randomQuaternion(std::mt19937& rng) {
               b * std::cos(2 * kPi * u3));
 }
 
-/// V(phi) of the SE(3) exponential: p = V(phi) nu.
-Mat3 se3V(const Vec3& phi) {
-  const double t2 = phi.squaredNorm();
-  const Mat3 P = skew(phi);
-  double a, b;  // (1 - cos t)/t^2, (t - sin t)/t^3
-  if (t2 < 1e-8) {
-    a = 0.5 - t2 / 24.0;
-    b = 1.0 / 6.0 - t2 / 120.0;
-  } else {
-    const double t = std::sqrt(t2);
-    a = (1.0 - std::cos(t)) / t2;
-    b = (t - std::sin(t)) / (t2 * t);
+/// The unit quaternion of the rotation vector phi, [cos(t/2); sin(t/2) phi / t] with t = |phi|
+/// (the SO(3) exponential as a quaternion: no rotation matrix to convert back), and the
+/// translation V(phi) nu of the SE(3) exponential from the same half-angle sine and cosine:
+/// 1 - cos t = 2 sin^2(t/2), sin t = 2 sin(t/2) cos(t/2), so
+///     V nu = nu + a phi x nu + b phi x (phi x nu),  a = (1 - cos t)/t^2,  b = (t - sin t)/t^3
+/// (the same series below t^2 = 1e-8).
+struct HalfAngleExp {
+  Quat dq;
+  double a, b;
+  explicit HalfAngleExp(const Vec3& phi) {
+    const double t2 = phi.squaredNorm();
+    if (t2 < 1e-8) {
+      dq = Quat(1.0 - t2 / 8.0, 0.0, 0.0, 0.0);
+      dq.vec() = (0.5 - t2 / 48.0) * phi;
+      a = 0.5 - t2 / 24.0;
+      b = 1.0 / 6.0 - t2 / 120.0;
+    } else {
+      const double t = std::sqrt(t2), sh = std::sin(0.5 * t), ch = std::cos(0.5 * t);
+      dq = Quat(ch, 0.0, 0.0, 0.0);
+      dq.vec() = (sh / t) * phi;
+      a = 2.0 * sh * sh / t2;
+      b = (t - 2.0 * sh * ch) / (t2 * t);
+    }
   }
-  return Mat3::Identity() + a * P + b * P * P;
-}
+  Vec3 translation(const Vec3& phi, const Vec3& nu) const {
+    const Vec3 pn = phi.cross(nu);
+    return nu + a * pn + b * phi.cross(pn);
+  }
+};
 
 Mat3 se3Vinv(const Vec3& phi) {
   const double t2 = phi.squaredNorm();
@@ -353,7 +367,7 @@ void Joint::integrateQuaternion(const double* q, const double* v, double dt, dou
       return integrate(q, v, dt, qout);  // (integrate's own case, in joint.hpp)
     case JointType::Spherical: {
       const Vec3 phi = Vec3(v[0], v[1], v[2]) * dt;
-      Quat r = QuatCMap(q) * Quat(so3Exp(phi));
+      Quat r = QuatCMap(q) * HalfAngleExp(phi).dq;
       r.normalize();
       storeQuat(r, qout);
       return;
@@ -363,8 +377,9 @@ void Joint::integrateQuaternion(const double* q, const double* v, double dt, dou
       const Quat q0 = QuatCMap(q + 3);
       const Vec3 phi = Vec3(v[0], v[1], v[2]) * dt;
       const Vec3 nu = Vec3(v[3], v[4], v[5]) * dt;
-      const Vec3 p = Vec3(q[0], q[1], q[2]) + q0.toRotationMatrix() * (se3V(phi) * nu);
-      Quat r = q0 * Quat(so3Exp(phi));
+      const HalfAngleExp e(phi);
+      const Vec3 p = Vec3(q[0], q[1], q[2]) + q0 * e.translation(phi, nu);
+      Quat r = q0 * e.dq;
       r.normalize();
       qout[0] = p.x();
       qout[1] = p.y();

@@ -32,6 +32,9 @@ constexpr double kStageTime[4] = {0.0, 0.5, 0.5, 1.0};  // RK4 stage times / dt
 
 /// Index of the first non-finite entry of x, or -1.
 int firstNonFinite(const VecX& x) {
+  // x * 0 is (+-)0 for a finite x and NaN for an infinite or NaN one: one branch-free pass
+  // (Eigen's vectorised sum), and the search for the index only when something is not finite.
+  if ((x.array() * 0.0).sum() == 0.0) return -1;
   for (int k = 0; k < x.size(); ++k)
     if (!std::isfinite(x[k])) return k;
   return -1;
