@@ -28,6 +28,18 @@ void updateRotationalBases(const Joint& J, const MatS& S, MatS& F, MatS& T) {
   updateRotationalBases(J.nv, s, F, T);
 }
 
+void rotationalForceBases(int n, const Vec3* sc, MatS& F, MatS& T) {
+  F.setZero(6, n);
+  T.setZero(6, 6 - n);
+  T.block<3, 3>(3, 0).setIdentity();  // the linear directions [0; 1] first (jointForceBases)
+  if (n > 1) return updateRotationalBases(n, sc, F, T);
+  const Vec3& a = sc[0];  // revolute: F = S, T = [0 b c; 1 0 0] (as jointForceBases)
+  const Vec3 b = a.unitOrthogonal(), c = a.cross(b);
+  F.block<3, 1>(0, 0) = a;
+  T.block<3, 1>(0, 3) = b;
+  T.block<3, 1>(0, 4) = c;
+}
+
 void jointForceBases(const Joint& J, const MatS& S, MatS& F, MatS& T) {
   const int nv = J.nv;
   F.setZero(6, nv);

@@ -75,13 +75,22 @@ void genericJointPivot(const Mat6& Dinv, const MatS& C, Mat6& Ninv, Mat6& P) {
 }  // namespace
 
 // A leaf's pivot is its own inertia at every call (body coordinates): inverted once, when
-// the workspace is sized.
+// the workspace is sized, into leaf_pivot_ (forwardGroups' copy) and full_.
 void LagrangeDynamics::invertLeafPivots(const Model& model) {
-  for (int i = 0; i < N_; ++i)
-    if (leaf_[i]) {
-      w_->D(i) = model.inertia[i].matrix();
-      kernels::invertPivot(w_->D(i), w_->Ainv(i), w_->W(i), w_->Sl(i), w_->Dinv(i));
-    }
+  leaf_pivot_.clear();
+  for (int i = 0; i < N_; ++i) {
+    if (!leaf_[i]) continue;
+    Pivot pv;
+    kernels::invertPivot(model.inertia[i].matrix(), pv.Ainv, pv.W, pv.Sl, pv.Dinv);
+    leaf_pivot_of_[i] = static_cast<int>(leaf_pivot_.size());
+    leaf_pivot_.push_back(pv);
+    BodyWork& b = full_.at(i);
+    b.D = model.inertia[i].matrix();
+    b.Dinv = pv.Dinv;
+    b.Ainv = pv.Ainv;
+    b.W = pv.W;
+    b.Sl = pv.Sl;
+  }
 }
 
 // Baraff 1996, sec. 7 ("factor"): nodes in children-first order; for body i (whose child
@@ -93,21 +102,21 @@ void LagrangeDynamics::factor(int b0, int b1) {
     // Leaves keep D_i = M_i: their D^-1 (and A^-1, W, Sl) are the constructor's.
     BodyWork& b = w_->at(i);
     if (!leaf_[i]) kernels::invertPivot(b.D, b.Ainv, b.W, b.Sl, b.Dinv);
-    const MatS& C = C_[i];
+    const MatS& C = b.C;
     const int m = static_cast<int>(C.cols());
     if (m == 0) continue;
     Mat6& Ninv = b.Ninv;
     const int p = parent_[i];
     if (rotational_[i]) {
-      const Transform* X = p >= 0 ? &data_.Xup[i] : nullptr;
-      Mat6* Dp = p >= 0 ? &w_->D(p) : nullptr;
+      const Transform* X = p >= 0 ? &b.Xup : nullptr;
+      Mat6* Dp = p >= 0 ? &w_->at(p).D : nullptr;
       withJointSize<0, 1, 2, 3>(m - 3, [&](auto MA) {  // ma rotational rows after the three linear ones
         rotationalJointPivot<decltype(MA)::value>(b.Ainv, b.W, b.Sl, C, X, Ninv, Dp);
       });
     } else {
       Mat6 P;  // C Nc^-1 C^T: eliminating joint i adds Xup^T P Xup = K Nc^-1 K^T to D_p
       genericJointPivot(b.Dinv, C, Ninv, P);
-      if (p >= 0) addTransformedInertiaToParent(data_.Xup[i], P, w_->D(p));
+      if (p >= 0) addTransformedInertiaToParent(b.Xup, P, w_->at(p).D);
     }
   }
   // Faure: Y = H^-1 [G^T; 0] column by column (l tree solves) and the Schur complement G Y.

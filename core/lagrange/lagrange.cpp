@@ -17,9 +17,6 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       nv_(model.nv),
       data_(model),
       parent_(model.parent),
-      Tconst_(N_),
-      F_(N_),
-      C_(N_),
       nT_(N_, 0),
       nP_(N_, 0),
       dof_body_(model.dof_body),
@@ -27,6 +24,7 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
       verr_(N_),
       leaf_(N_, 1),
       rotational_(N_, 0),
+      leaf_pivot_of_(N_, -1),
       prescribed_(model.nv, 0),
       presc_acc_(VecX::Zero(model.nv)),
       qdd_(VecX::Zero(model.nv)),
@@ -54,9 +52,9 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
     VecX q0(J.nq), qd0 = VecX::Zero(J.nv);
     J.neutral(q0.data());
     J.motion(q0.data(), qd0.data(), S, cJ);
-    jointForceBases(J, S, F_[i], Tconst_[i]);
+    BodyWork& b = full_.at(i);  // the bases at the neutral configuration (every call rebuilds them)
+    jointForceBases(J, S, b.F, b.C);
     nT_[i] = 6 - J.nv;
-    C_[i].setZero(6, nT_[i]);
     perr_[i].setZero(nT_[i]);
     verr_[i].setZero(nT_[i]);
     rotational_[i] = J.type != JointType::Prismatic && J.type != JointType::Free;
@@ -69,6 +67,8 @@ LagrangeDynamics::LagrangeDynamics(const Model& model)
 void LagrangeDynamics::Work::resize(int n) {
   base = 0;
   BodyWork zero;
+  zero.v.setZero();
+  zero.c.setZero();
   zero.D.setZero();
   zero.Dinv.setZero();
   zero.Ninv.setZero();
@@ -159,7 +159,6 @@ void LagrangeDynamics::prescribeAcceleration(int dof, double qdd_target) {
     throw std::invalid_argument("prescribed acceleration of dof " + std::to_string(dof) + ": must be finite");
   if (!prescribed_[dof]) ++nP_[dof_body_[dof]];
   prescribed_[dof] = 1;
-  basis_dirty_ = true;
   presc_acc_[dof] = qdd_target;
 }
 
@@ -168,14 +167,12 @@ void LagrangeDynamics::releaseDof(int dof) {
     throw std::invalid_argument("dof = " + std::to_string(dof) + ": must be in [0, " + std::to_string(nv_ - 1) + "]");
   if (prescribed_[dof]) --nP_[dof_body_[dof]];
   prescribed_[dof] = 0;
-  basis_dirty_ = true;
   presc_acc_[dof] = 0.0;
 }
 
 void LagrangeDynamics::releaseAllDofs() {
   for (int k = 0; k < nv_; ++k) prescribed_[k] = 0;
   for (int i = 0; i < N_; ++i) nP_[i] = 0;
-  basis_dirty_ = true;
   presc_acc_.setZero();
 }
 
@@ -208,7 +205,6 @@ const VecX& LagrangeDynamics::forwardDynamics(const Model& model, const VecX& q,
     bodyKinematics(model, i, q, v);
     assembleBody(model, i, tau, fext);
   }
-  basis_dirty_ = false;
   assembleExtraRows(t);
   factor(0, N_);
   solveAccelerations();
@@ -219,8 +215,9 @@ const VecX& LagrangeDynamics::forwardDynamics(const Model& model, const VecX& q,
 // forwardDynamics without extra rows, one group of trees (Data::groups) at a time through
 // assembly, factor, solve and outputs, in group_: the same arithmetic as the whole-scene
 // order (groups are independent), with the per-body work of a group in a buffer the next
-// group overwrites. Leaves' pivots are constant: copied from full_ (the constructor's). A
-// model of one group runs in full_ itself (no copies).
+// group overwrites; only the outputs are written per body. Leaves' pivots are constant:
+// copied from leaf_pivot_ (the constructor's). A model of one group runs in full_ itself
+// (no copies).
 void LagrangeDynamics::forwardGroups(const Model& model, const VecX& q, const VecX& v, const VecX& tau,
                                      const ExternalForces* fext) {
   const std::vector<int>& groups = data_.groups;
@@ -233,7 +230,7 @@ void LagrangeDynamics::forwardGroups(const Model& model, const VecX& q, const Ve
     for (int i = b0; i < b1; ++i) {
       if (leaf_[i] && !one) {
         BodyWork& b = w.at(i);
-        const BodyWork& c = full_.at(i);
+        const Pivot& c = leaf_pivot_[leaf_pivot_of_[i]];
         b.Dinv = c.Dinv;
         b.Ainv = c.Ainv;
         b.W = c.W;
@@ -258,7 +255,6 @@ void LagrangeDynamics::forwardGroups(const Model& model, const VecX& q, const Ve
     }
     finishOutputs(model, tau, b0, b1);
   }
-  basis_dirty_ = false;
 }
 
 }  // namespace anthrodyn

@@ -53,6 +53,9 @@ void jointForceBases(const Joint& J, const MatS& S, MatS& F, MatS& T);
 void updateRotationalBases(const Joint& J, const MatS& S, MatS& F, MatS& T);
 /// The same from the angular parts s[0..nv) of S's columns (nv = 2 or 3).
 void updateRotationalBases(int nv, const Vec3* s, MatS& F, MatS& T);
+/// jointForceBases of a revolute (n = 1), universal (2) or Euler (3) joint from the angular
+/// parts sc[0..n) of S's columns (S = [sc_k; 0], child coordinates): all of F and T.
+void rotationalForceBases(int n, const Vec3* sc, MatS& F, MatS& T);
 
 /// Coefficients of the Baumgarte stabilisation (Baumgarte 1972) used for extra constraint
 /// rows and (in maximal coordinates) for joint rows:  phidd + 2 alpha phid + beta^2 phi = 0.
@@ -135,9 +138,11 @@ class LagrangeDynamics {
   const std::vector<Motion>& solveProjection(bool velocity_level);
 
  private:
+  struct BodyWork;
   void checkModel(const Model& model) const;
   void resizeExtra();
   void bodyKinematics(const Model& model, int i, const VecX& q, const VecX& v);
+  void constraintBasis(const Model& model, int i, const MatS& T, BodyWork& b) const;
   void assembleBody(const Model& model, int i, const VecX& tau, const ExternalForces* fext);
   void assembleExtraRows(double t);
   void invertLeafPivots(const Model& model);
@@ -155,33 +160,47 @@ class LagrangeDynamics {
   /// leave it dangling.
   Motion a0_ = Motion::Zero();
 
-  // ---- kinematics of the current call (Data reused as workspace: Xup, S, c, v; X0 only with
-  // extra constraints or in the maximal path; Xj, vJ only for joints without rotation axes)
+  // ---- scene-sized state: X0, v of data_ only with extra constraints (their rows need them),
+  // groups and joint codes; the per-call kinematics, bases and pivots live in a Work, below
   Data data_;
   std::vector<int> parent_;  ///< nbodies
-  // ---- per body: bases and rows (assembleBody) -------------------------------------------
-  std::vector<MatS> Tconst_;  ///< nbodies: constant T of revolute/prismatic/spherical/fixed joints
-  std::vector<MatS> F_;       ///< nbodies: 6 x nv_i torque-force basis
-  std::vector<MatS> C_;       ///< nbodies: 6 x m_i constraint-force basis [T, F columns of prescribed DOFs]
   std::vector<int> nT_;       ///< nbodies: number of T columns (6 - nv_i)
   std::vector<int> nP_;       ///< nbodies: number of prescribed DOFs of the joint
   std::vector<int> dof_body_; ///< nv: body whose joint owns the DOF
-  bool basis_dirty_ = true;   ///< prescriptions changed: rebuild every C_i at the next assembly
   std::vector<VecS> perr_;    ///< nbodies: m_i position error of the rows (maximal path; 0 for prescribed rows)
   std::vector<VecS> verr_;    ///< nbodies: m_i velocity error of the rows (maximal path)
-  // ---- per-body work of one call (assembly, factor, solve): Work, below ----------------------
   std::vector<char> leaf_;        ///< nbodies: no children (D_i = M_i at every call)
   std::vector<char> rotational_;  ///< nbodies: C = [0 Ca; 1 0] (all but prismatic and free joints)
   bool baumgarte_tree_ = false;           ///< joint rows carry Baumgarte terms (maximal path)
+  /// A body pivot's inverse blocks (kernels::invertPivot).
+  struct Pivot {
+    Mat6 Dinv;
+    Mat3 Ainv, W, Sl;
+  };
+  /// The leaves' pivots (D_i = M_i at every call), inverted once in the constructor, one per
+  /// leaf in body order (leaf_pivot_of_[i]: body i's entry, -1 for other bodies): read by
+  /// forwardGroups, packed so that a group reads 504 B a leaf and not whole Work entries.
+  std::vector<Pivot> leaf_pivot_;
+  std::vector<int> leaf_pivot_of_;  ///< nbodies
   /// The per-body quantities of one call that are not outputs, for the bodies
   /// [base, base + size): entry k is body base + k. full_ holds the whole scene (the maximal
   /// path and extra constraints factor once and solve more than once over it); group_ one
   /// group of trees (Data::groups), which forwardDynamics without extra rows runs through
-  /// all its passes before the next, as aba does with Data::scratch: a call then writes
-  /// ~1.4 kB a body less into memory that does not stay in cache at K = 1000 humans.
+  /// all its passes before the next, as aba does with Data::scratch. Everything a call
+  /// computes per body but the outputs (qdd_, fjoint_, jtau_, abody_) is here -- kinematics,
+  /// bases, rows, pivots, solution -- so that at K = 1000 humans a call's memory traffic is
+  /// its inputs (model, q, v, tau) and outputs, as aba's.
+  /// After forwardDynamics without extra rows, group_ holds the last group's entries (full_
+  /// only the leaves' constant pivots, or everything if the model is one group); after
+  /// assembleMaximal / solve*, or forwardDynamics with extra rows, full_ holds every body's.
   struct BodyWork {
+    Transform Xup; ///< body_X_parent at q
+    Motion v;     ///< body velocity (body coordinates)
+    Motion c;     ///< c_J + v x vJ (RBDA Table 5.1)
+    MatS F;       ///< 6 x nv_i torque-force basis at S(q) (jointForceBases)
+    MatS C;       ///< 6 x m_i constraint-force basis [T, F columns of prescribed DOFs] at S(q)
     Mat6 D;       ///< body pivot block M_i + sum K Nc^-1 K^T (non-leaves)
-    Mat6 Dinv;    ///< D_i^-1 (block inverse; leaves: once, in the constructor, in full_)
+    Mat6 Dinv;    ///< D_i^-1 (block inverse; leaves: leaf_pivot_'s copy)
     Mat6 Ninv;    ///< Nc^-1 (top-left m_i x m_i), Nc = C^T D^-1 C = -(joint pivot block)
     Mat3 Ainv;    ///< inverse of D_i's angular block A
     Mat3 W;       ///< A^-1 B (B: D_i's angular-linear block)
@@ -198,16 +217,7 @@ class LagrangeDynamics {
     VecX xc;                     ///< 6 per body: -lambda_i (first m_i entries)
     void resize(int n);
     BodyWork& at(int i) { return body[i - base]; }
-    Vec3& g(int i) { return at(i).g; }
-    Vec6& r(int i) { return at(i).r; }
-    Force& fknown(int i) { return at(i).fknown; }
-    Force& fact(int i) { return at(i).fact; }
-    Mat6& D(int i) { return at(i).D; }
-    Mat6& Dinv(int i) { return at(i).Dinv; }
-    Mat3& Ainv(int i) { return at(i).Ainv; }
-    Mat3& W(int i) { return at(i).W; }
-    Mat3& Sl(int i) { return at(i).Sl; }
-    Mat6& Ninv(int i) { return at(i).Ninv; }
+    const BodyWork& at(int i) const { return body[i - base]; }
     double* xbAt(int i) { return xb.data() + 6 * (i - base); }  ///< body i's 6 entries of xb
     double* xcAt(int i) { return xc.data() + 6 * (i - base); }
   };

@@ -89,12 +89,14 @@ void LagrangeDynamics::treeSolve(double* xb, double* xc, int b0, int b1) const {
     const int p = parent_[i];
     double* zc = xc + 6 * (i - b0);
     double* zp = p >= 0 ? xb + 6 * (p - b0) : nullptr;
-    const Transform& X = data_.Xup[i];
-    const int m = static_cast<int>(C_[i].cols());
+    const Transform& X = b.Xup;
+    const int m = static_cast<int>(b.C.cols());
     if (rotational_[i])  // m >= 3
-      withJointSize<3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, true>::up(C_[i], b.Ninv, X, w, zc, zp); });
+      withJointSize<3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, true>::up(b.C, b.Ninv, X, w, zc, zp); });
     else if (m > 0)
-      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) { JointStep<decltype(M)::value, false>::up(C_[i], b.Ninv, X, w, zc, zp); });
+      withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) {
+        JointStep<decltype(M)::value, false>::up(b.C, b.Ninv, X, w, zc, zp);
+      });
   }
   for (int i = b0; i < b1; ++i) {
     const int p = parent_[i];
@@ -102,15 +104,15 @@ void LagrangeDynamics::treeSolve(double* xb, double* xc, int b0, int b1) const {
     double* xi = xb + 6 * (i - b0);
     const double* xp = p >= 0 ? xb + 6 * (p - b0) : nullptr;
     const BodyWork& b = w_->at(i);
-    const Transform& X = data_.Xup[i];
-    const int m = static_cast<int>(C_[i].cols());
+    const Transform& X = b.Xup;
+    const int m = static_cast<int>(b.C.cols());
     if (rotational_[i])
       withJointSize<3, 4, 5, 6>(m, [&](auto M) {
-        JointStep<decltype(M)::value, true>::down(C_[i], b.Ninv, b.Dinv, X, xp, zc, xi);
+        JointStep<decltype(M)::value, true>::down(b.C, b.Ninv, b.Dinv, X, xp, zc, xi);
       });
     else if (m > 0)  // (no rows: x_b = w)
       withJointSize<1, 2, 3, 4, 5, 6>(m, [&](auto M) {
-        JointStep<decltype(M)::value, false>::down(C_[i], b.Ninv, b.Dinv, X, xp, zc, xi);
+        JointStep<decltype(M)::value, false>::down(b.C, b.Ninv, b.Dinv, X, xp, zc, xi);
       });
   }
 }
@@ -137,10 +139,10 @@ const std::vector<Motion>& LagrangeDynamics::solveAccelerations() {
   VecX& xc = full_.xc;
   const double al = baumgarte_.alpha, be2 = baumgarte_.beta * baumgarte_.beta;
   for (int i = 0; i < N_; ++i) {
-    xb.segment<6>(6 * i) = w_->fknown(i);
-    xc.segment<6>(6 * i) = w_->r(i);  // the first m_i entries are the joint's rows
+    xb.segment<6>(6 * i) = full_.at(i).fknown;
+    xc.segment<6>(6 * i) = full_.at(i).r;  // the first m_i entries are the joint's rows
     if (baumgarte_tree_) {
-      const int m = static_cast<int>(C_[i].cols());
+      const int m = static_cast<int>(full_.at(i).C.cols());
       xc.segment(6 * i, m) -= 2.0 * al * verr_[i] + be2 * perr_[i];
     }
   }
@@ -149,7 +151,7 @@ const std::vector<Motion>& LagrangeDynamics::solveAccelerations() {
   faureSolve(r_extra_);
   for (int i = 0; i < N_; ++i) {  // a_i = a_g,i - X0_i a0, X0 a0 = [0; g_i] (a0 has no angular part)
     abody_[i] = xb.segment<6>(6 * i);
-    abody_[i].tail<3>() -= w_->g(i);
+    abody_[i].tail<3>() -= full_.at(i).g;
   }
   lambda_extra_ = -mu_;
   return abody_;
@@ -161,7 +163,7 @@ const std::vector<Motion>& LagrangeDynamics::solveProjection(bool velocity_level
   VecX& xc = full_.xc;
   for (int i = 0; i < N_; ++i) {
     xb.segment<6>(6 * i).setZero();
-    const int m = static_cast<int>(C_[i].cols());
+    const int m = static_cast<int>(full_.at(i).C.cols());
     xc.segment(6 * i, m) = velocity_level ? -verr_[i] : -perr_[i];
   }
   treeSolve(xb.data(), xc.data(), 0, N_);
@@ -201,7 +203,7 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau, int b0
     const int p = parent_[i], iv = model.idx_v[i];
     const double* xc = w.xcAt(i);
     const BodyWork& bw = w.at(i);
-    const MatS& C = C_[i];
+    const MatS& C = bw.C;
     const int m = static_cast<int>(C.cols()), nT = nT_[i];
     const int nvi = model.joints[i].nv;
     for (int k = 0, row = nT; k < nvi; ++k) {
@@ -215,9 +217,9 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau, int b0
       fjoint_[i].head<3>() = n;
       fjoint_[i].tail<3>() = -Eigen::Map<const Vec3>(xc);
       if (nvi == 0) continue;
-      Vec3 arel = ai.head<3>() - data_.c[i].head<3>();  // a_p of the world: a0 = [0; .]
-      if (p >= 0) arel.noalias() -= data_.Xup[i].E * Eigen::Map<const Vec3>(w.xbAt(p));
-      for (int k = 0; k < nvi; ++k) qdd_[iv + k] = F_[i].col(k).head<3>().dot(arel);
+      Vec3 arel = ai.head<3>() - bw.c.head<3>();  // a_p of the world: a0 = [0; .]
+      if (p >= 0) arel.noalias() -= bw.Xup.E * Eigen::Map<const Vec3>(w.xbAt(p));
+      for (int k = 0; k < nvi; ++k) qdd_[iv + k] = bw.F.col(k).head<3>().dot(arel);
       continue;
     }
     const Force fc = m == 0 ? Force::Zero().eval()  // C lambda
@@ -229,10 +231,10 @@ void LagrangeDynamics::finishOutputs(const Model& model, const VecX& tau, int b0
       continue;
     }
     const Motion arel = ai -
-                        (p < 0 ? spatial(Vec3::Zero(), bw.g) : data_.Xup[i].apply(Eigen::Map<const Vec6>(w.xbAt(p)))) -
-                        data_.c[i];
+                        (p < 0 ? spatial(Vec3::Zero(), bw.g) : bw.Xup.apply(Eigen::Map<const Vec6>(w.xbAt(p)))) -
+                        bw.c;
     withJointSize<1, 2, 3, 6>(nvi, [&](auto NV) {
-      jointOutputs<decltype(NV)::value>(F_[i], bw.fact, fc, arel, qdd_.data() + iv, fjoint_[i]);
+      jointOutputs<decltype(NV)::value>(bw.F, bw.fact, fc, arel, qdd_.data() + iv, fjoint_[i]);
     });
   }
 }
