@@ -159,3 +159,60 @@ TEST(Hybrid, BaseAccelerationReplacesGravityOnTheHumanoid) {
   EXPECT_LT(relDiff(ws0.tau, ws1.tau), 1e-12);
   EXPECT_GT(relDiff(ws0.qdd, wsg.qdd), 1e-5);  // 1.6e-4 here
 }
+
+// torques = false (the Simulator's inner RK4 stages): the same accelerations bit for bit; the
+// forces of DOFs in subtrees whose every DOF is prescribed are NaN (not computed), every other
+// DOF's force is the same as with torques = true. Subtrees: every joint DOF of the humanoid
+// (one free root above rigid subtrees), a limb's chain, random subsets, and everything.
+TEST(Hybrid, TorquesOffLeavesOnlyWhollyPrescribedSubtreesUncomputed) {
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Model model = trial % 2 ? makeHumanoidTree() : makeRandomTree(rng, 12);
+    const int nb = model.nbodies();
+    Data data(model);
+    HybridWorkspace on(model), off(model);
+    ExternalForces fext(nb);
+    for (auto& f : fext) f = randomVector(rng, 6);
+    std::vector<char> P;
+    if (trial < 2) {
+      P.assign(model.nv, 1);  // every joint DOF; the root's free
+      for (int k = 0; k < model.joints[0].nv; ++k) P[k] = 0;
+    } else if (trial < 4) {
+      P.assign(model.nv, 1);  // everything, the root too
+    } else {
+      P = randomSubset(rng, model.nv, model.nv / 2);
+      // and one whole subtree below a random body
+      const int top = 1 + static_cast<int>(rng() % (nb - 1));
+      for (int i = top; i < nb; ++i) {
+        int a = i;
+        while (a > top) a = model.parent[a];
+        if (a == top)
+          for (int k = 0; k < model.joints[i].nv; ++k) P[model.idx_v[i] + k] = 1;
+      }
+    }
+    // the wholly prescribed subtrees, leaves to root
+    std::vector<char> whole(nb, 1);
+    for (int i = 0; i < nb; ++i)
+      for (int k = 0; k < model.joints[i].nv; ++k) whole[i] = whole[i] && P[model.idx_v[i] + k];
+    for (int i = nb - 1; i > 0; --i)
+      if (!whole[i] && model.parent[i] >= 0) whole[model.parent[i]] = 0;
+    const VecX q = model.randomConfiguration(rng), v = randomVector(rng, model.nv);
+    const VecX tau = randomVector(rng, model.nv, 10.0), qdd_des = randomVector(rng, model.nv, 5.0);
+    hybridDynamics(model, data, on, q, v, tau, qdd_des, P, &fext, true);
+    hybridDynamics(model, data, off, q, v, tau, qdd_des, P, &fext, false);
+    EXPECT_EQ(on.qdd, off.qdd) << "trial " << trial;
+    int skipped = 0;
+    for (int i = 0; i < nb; ++i)
+      for (int k = 0; k < model.joints[i].nv; ++k) {
+        const int d = model.idx_v[i] + k;
+        ASSERT_TRUE(std::isfinite(on.tau[d])) << "trial " << trial << " DOF " << d;
+        if (whole[i]) {
+          EXPECT_TRUE(std::isnan(off.tau[d])) << "trial " << trial << " DOF " << d;
+          ++skipped;
+        } else {
+          EXPECT_EQ(off.tau[d], on.tau[d]) << "trial " << trial << " DOF " << d;
+        }
+      }
+    EXPECT_GT(skipped, 0) << "trial " << trial;  // (the case is not vacuous)
+  }
+}
