@@ -110,7 +110,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
   if (!P) {  // a root: its own body frame
     B.R.setIdentity();
     B.d.setZero();
-    Eigen::Map<VecX>(B.S, 6 * n) = Eigen::Map<const VecX>(S.data(), 6 * n);  // (inline, not a memmove call)
+    std::copy(S.data(), S.data() + 6 * n, B.S);
     B.v = vJ;
     B.c = cJ;  // + v x vJ = vJ x vJ = 0
     const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);

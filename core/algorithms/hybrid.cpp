@@ -62,7 +62,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     }
     if (np > 0 && nf > 0) {  // force columns first, then the prescribed ones
       for (int k = 0; k < np; ++k) Eigen::Map<Motion>(S + 6 * (nf + k)) = Eigen::Map<const Motion>(B.S + 6 * colP[k]);
-      Eigen::Map<VecX>(B.S, 6 * nvi) = Eigen::Map<const VecX>(S, 6 * nvi);  // (inline, not a memmove call)
+      std::copy(S, S + 6 * nvi, B.S);
     }
     for (int k = 0; k < np; ++k) B.col[nf + k] = colP[k];
     B.n = nf;

@@ -1,6 +1,7 @@
 #include "core/multibody/reduce.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -194,10 +195,8 @@ ReducedModel reduceModel(const Model& full, const std::vector<char>& locked, con
 
 void gatherState(const ReducedModel& r, const VecX& q, const VecX& v, VecX& qr, VecX& vr) {
   if (r.identity) {  // the same entries, without the index loads (a few % of a step of many humans)
-    // (Eigen's inline vectorised copy: std::copy is a memmove call, and in WebAssembly the
-    // libc memcpy behind it cost ~10 % of a one-human step)
-    qr.head(r.model.nq) = q.head(r.model.nq);
-    vr.head(r.model.nv) = v.head(r.model.nv);
+    std::copy(q.data(), q.data() + r.model.nq, qr.data());
+    std::copy(v.data(), v.data() + r.model.nv, vr.data());
     return;
   }
   for (int k = 0; k < r.model.nq; ++k) qr[k] = q[r.qmap[k]];
@@ -205,9 +204,9 @@ void gatherState(const ReducedModel& r, const VecX& q, const VecX& v, VecX& qr, 
 }
 
 void scatterState(const ReducedModel& r, const VecX& qr, const VecX& vr, VecX& q, VecX& v) {
-  if (r.identity) {  // (Eigen's copy, as gatherState)
-    q.head(r.model.nq) = qr.head(r.model.nq);
-    v.head(r.model.nv) = vr.head(r.model.nv);
+  if (r.identity) {
+    std::copy(qr.data(), qr.data() + r.model.nq, q.data());
+    std::copy(vr.data(), vr.data() + r.model.nv, v.data());
     return;
   }
   for (int k = 0; k < r.model.nq; ++k) q[r.qmap[k]] = qr[k];

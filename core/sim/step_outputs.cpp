@@ -1,5 +1,6 @@
 #include "core/sim/step_outputs.hpp"
 
+#include <algorithm>
 
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/rnea.hpp"
@@ -33,8 +34,8 @@ void StepOutputs::startStep(const VecX& q, const VecX& v) {
 void StepOutputs::record(const ReducedModel& r, const VecX& qdd, const VecX& tau, int prescribed) {
   prescribed_ = prescribed;
   if (r.identity) {  // nothing welded: every DOF is a reduced one
-    qdd_.head(r.model.nv) = qdd.head(r.model.nv);  // (Eigen's copy, not a memmove call: gatherState)
-    tau_.head(r.model.nv) = tau.head(r.model.nv);
+    std::copy(qdd.data(), qdd.data() + r.model.nv, qdd_.data());
+    std::copy(tau.data(), tau.data() + r.model.nv, tau_.data());
     return;
   }
   qdd_.setZero();  // a welded DOF does not move; its holding torque comes from computeForces
