@@ -81,8 +81,9 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
     qdd_ = test_force_->qdd();
     tau_ = test_force_->tau();
   }
-  for (int k = 0; k < model.nv; ++k)
-    if (targets.prescribed[k]) qdd_[k] = targets.qdd[k];  // exact by construction (no rounding drift of locked DOFs)
+  if (m > 0)
+    for (int k = 0; k < model.nv; ++k)
+      if (targets.prescribed[k]) qdd_[k] = targets.qdd[k];  // exact by construction (no rounding drift of locked DOFs)
   return m;
 }
 

@@ -244,7 +244,8 @@ struct Simulator::Impl {
     for (int p = 0; p < 4 * candidates && s.limits.pivot(s.dynamics.qdd(), s.dynamics.tau(), s.targets); ++p)
       m = solve(qs, vs, ts, fe);
     checkFinite(s.dynamics.qdd(), "dynamics gave a non-finite acceleration");
-    if (torques) checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
+    // (with nothing prescribed tau is the applied torques, checked where they are set)
+    if (torques && m > 0) checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
     a = s.dynamics.qdd();
     if (record) out.record(s.r, a, s.dynamics.tau(), m);
     return fe;
