@@ -63,7 +63,10 @@ native_reference() {
   fi
   cmake --build "$nb" --target native_reference -j"$JOBS"
   "$nb/native_reference" "$nb/native_reference.json"
-  export ANTHRODYN_NATIVE_REFERENCE="$PWD/$nb/native_reference.json"
+  case "$nb" in  # (WEB_NATIVE_BUILD may be relative to the project root or absolute)
+    /*) export ANTHRODYN_NATIVE_REFERENCE="$nb/native_reference.json" ;;
+    *) export ANTHRODYN_NATIVE_REFERENCE="$PWD/$nb/native_reference.json" ;;
+  esac
 }
 
 cmd=${1:-build}
