@@ -29,7 +29,8 @@
 //
 // Timed: one step per call from JavaScript for both (sim.step(1); mj_step(m, d)) from the
 // checked state with the torques set to zero (see setUp), both reset to it every 1000 steps. Batches alternate between the engines (so both see
-// the same machine load); each batch lasts >= 20 ms after a 0.2 s warm-up; 15 batches each;
+// the same machine load); each batch lasts >= 20 ms after a 0.2 s warm-up (an engine's first
+// case: 0.3 s, below); 15 batches each;
 // ns = median CPU time per step (process.cpuUsage), wall_ns = median wall time.
 // Output: one JSON line per engine, integrator and K, then one ratio line (ours / MuJoCo).
 import fs from 'node:fs';
@@ -322,8 +323,15 @@ function batch(run, calls) {
   for (let i = 0; i < calls; ++i) run();
   return { cpu: cpu() - c0, wall: (performance.now() - w0) / 1000 };
 }
-function calibrate(run) {
-  for (const w0 = performance.now(); performance.now() - w0 < WARMUP_S * 1000;) run();
+// An engine's first case warms up longer: until V8 has optimised the module's code it runs
+// baseline (Liftoff) code and compiles on background threads, whose CPU time process.cpuUsage()
+// counts; with --quick's 20 ms one CI run timed our first case at 9x its steady cost.
+const FIRST_WARMUP_S = 0.3;
+const warmed = new Set();
+function calibrate(run, engine) {
+  const warmup = warmed.has(engine) ? WARMUP_S : Math.max(WARMUP_S, FIRST_WARMUP_S);
+  warmed.add(engine);
+  for (const w0 = performance.now(); performance.now() - w0 < warmup * 1000;) run();
   let calls = 1;
   for (;;) {
     const t = batch(run, calls).cpu;
@@ -349,7 +357,7 @@ for (const integrator of ['euler', 'rk4']) {
       ++failures;
       continue;
     }
-    const calls = { ours: calibrate(c.ours), mujoco: calibrate(c.mujoco) };
+    const calls = { ours: calibrate(c.ours, 'ours'), mujoco: calibrate(c.mujoco, 'mujoco') };
     const t = { ours: [], mujoco: [] };
     for (let k = 0; k < BATCHES; ++k) {
       for (const e of ['ours', 'mujoco']) {
