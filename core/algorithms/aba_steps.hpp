@@ -115,6 +115,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
     B.c = cJ;  // + v x vJ = vJ x vJ = 0
     const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
     B.a = Xup.apply(a0);  // world -> root body
+    B.X0 = Xup;           // (GroupPoses: the tree's place in the world)
     B.IA = I.matrix();
     if (B.rigid) B.Ic = I;
   } else {

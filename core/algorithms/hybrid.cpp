@@ -16,15 +16,15 @@ HybridWorkspace::HybridWorkspace(const Model& model) : qdd(VecX::Zero(model.nv))
 
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext, bool torques) {
-  hybridDynamics(model, data, ws, q, v, tau, qdd_des, prescribed, fext, gravityOffset(model), torques);
+                    const ExternalForces* fext, bool torques, GroupForceSource* source) {
+  hybridDynamics(model, data, ws, q, v, tau, qdd_des, prescribed, fext, gravityOffset(model), torques, source);
 }
 
 namespace detail {
 
 void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
                        const VecX& qdd_des, const std::vector<char>& prescribed, const ExternalForces* fext,
-                       const Motion& a0, int part) {
+                       const Motion& a0, int part, GroupForceSource* source, int g) {
   ArticulatedBody* W = data.scratchOf(part);
   auto parentOf = [&](int i) -> ArticulatedBody* {
     const int p = model.parent[i];
@@ -46,7 +46,10 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
   // prescribed ones; B.col maps them back to the joint's columns.
   for (int i = b; i < e; ++i) {
     ArticulatedBody& B = W[i - b];
-    detail::velocityStep(model, data.joint_code[i], B, parentOf(i), i, q, v, a0);
+    const ArticulatedBody* P = parentOf(i);
+    detail::velocityStep(model, data.joint_code[i], B, P, i, q, v, a0);
+    B.o = P ? Vec3(P->o + B.d) : Vec3::Zero();  // (GroupPoses)
+    B.root = P ? P->root : i - b;
     const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
     double S[36];
     int nf = 0, np = 0, colP[6];
@@ -68,6 +71,10 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     B.n = nf;
   }
   if (fext) detail::externalForceStep(model, W, b, e, *fext);
+  if (source) {  // the state's own forces from pass 1's poses (group_forces.hpp)
+    GroupPoses poses(W, b, e);
+    source->groupForces(g, poses);
+  }
   // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.
   for (int i = e - 1; i >= b; --i) {
     ArticulatedBody& B = W[i - b];
@@ -99,7 +106,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
 
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext, const Motion& a0, bool torques) {
+                    const ExternalForces* fext, const Motion& a0, bool torques, GroupForceSource* source) {
   // One group of whole trees at a time through all passes, in each tree's reference frame,
   // per-body state in its thread's scratch (entry i - b for body i), as in aba().
   const int groups = static_cast<int>(data.groups.size()) - 1;
@@ -111,7 +118,8 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
         const int p = model.parent[i];
         return p < 0 ? nullptr : W + (p - b);
       };
-      detail::hybridFactorGroup(model, data, b, e, q, v, tau, qdd_des, prescribed, fext, a0, part);  // passes 1, 2
+      detail::hybridFactorGroup(model, data, b, e, q, v, tau, qdd_des, prescribed, fext, a0, part, source,
+                                g);  // passes 1, 2
       // Pass 3 (root to leaves): accelerations of the force DOFs; then the force across a
       // joint with prescribed DOFs, f_i = IA_i a_i + pA_i, gives tau_P = S_P^T f_i.
       for (int i = b; i < e; ++i) {

@@ -19,6 +19,7 @@
 
 #include <vector>
 
+#include "core/algorithms/group_forces.hpp"
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
 
@@ -41,17 +42,20 @@ struct HybridWorkspace {
 /// (the human with all its joints angle-controlled: every joint) are not needed and not
 /// computed -- ws.tau is NaN there, the accelerations are the same -- which saves pass 3 over
 /// those bodies (an integrator's inner stages; Simulator).
+/// source (or nullptr): forces computed from pass 1's poses, group by group, added to fext's
+/// (group_forces.hpp; the Simulator's compliant ground contacts).
 /// No allocation. Sizes are the caller's responsibility (checked by the Simulator).
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext = nullptr, bool torques = true);
+                    const ExternalForces* fext = nullptr, bool torques = true, GroupForceSource* source = nullptr);
 
 /// The same with the base acceleration a0 given instead of gravity's offset gravityOffset(model)
 /// = [0; -g] (RBDA sec. 5.3). a0 = 0 solves the problem without gravity, e.g. the velocity
 /// change of an impulse at zero velocity and zero force (control/lock_impulse.hpp).
 void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const VecX& q, const VecX& v,
                     const VecX& tau, const VecX& qdd_des, const std::vector<char>& prescribed,
-                    const ExternalForces* fext, const Motion& a0, bool torques = true);
+                    const ExternalForces* fext, const Motion& a0, bool torques = true,
+                    GroupForceSource* source = nullptr);
 
 namespace detail {
 /// Passes 1 and 2 of hybridDynamics for the bodies [b, e) of one group (Data::groups): leaves
@@ -60,11 +64,12 @@ namespace detail {
 /// has n = 0 and its whole IA rides on the parent, or with B.rigid, its whole subtree
 /// prescribed, its composite rigid-body inertia B.Ic and no IA), as hybridDynamics does before
 /// its pass 3.
+/// source: called for group g after pass 1 (hybridDynamics).
 /// Used by hybridDynamics and by the O(N) impulse response with prescribed DOFs of
 /// core/contact/delassus.hpp (the factorisation depends on q and the prescribed set only).
 void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
                        const VecX& qdd_des, const std::vector<char>& prescribed, const ExternalForces* fext,
-                       const Motion& a0, int part = 0);
+                       const Motion& a0, int part = 0, GroupForceSource* source = nullptr, int g = 0);
 }  // namespace detail
 
 }  // namespace anthrodyn

@@ -52,6 +52,9 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     if (p.foot) keep[p.rbody] = 1;
   }
   cull_ = GroundCull(r.model, body, centre, radius, keep);
+  own_reach_.assign(r.model.nbodies(), -HUGE_VAL);
+  for (size_t k = 0; k < body.size(); ++k)
+    own_reach_[body[k]] = std::max(own_reach_[body[k]], centre[k].norm() + radius[k]);
   // The ground shapes of each group of trees, for groundContactsByGroup: a contiguous run of
   // ground_shapes_ (in body order; the human scenes list the foot spheres after the segments).
   const std::vector<int> groups = treeGroups(r.model);
@@ -62,6 +65,19 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     group_shape_[g] = static_cast<int>(i);
   }
   group_shape_.back() = static_cast<int>(ground_shapes_.size());
+  group_count_.assign(groups.size() - 1, 0);
+  // The runs of ground shapes on one reduced body, group by group (groupForces).
+  group_run_.assign(groups.size(), 0);
+  for (size_t grp = 0; grp + 1 < groups.size(); ++grp) {
+    group_run_[grp] = static_cast<int>(runs_.size());
+    for (int k = group_shape_[grp]; k < group_shape_[grp + 1]; ++k) {
+      const Placed& p = placed_[ground_shapes_[k]];
+      if (k == group_shape_[grp] || runs_.back().rbody != p.rbody) runs_.push_back({p.rbody, k, k, false});
+      runs_.back().s1 = k + 1;
+      runs_.back().foot = runs_.back().foot || p.foot;
+    }
+  }
+  group_run_.back() = static_cast<int>(runs_.size());
 }
 
 bool ContactStage::active(const Ground& g, const ContactSettings& s) const {
@@ -270,6 +286,73 @@ int ContactStage::groundContactsByGroup(const Data& data, const Ground& g, const
     n += part_count_[p];
   }
   return n;
+}
+
+void ContactStage::beginInSolve(const Ground& g, const ContactSettings& s, bool record) {
+  in_ground_ = &g;
+  in_settings_ = &s;
+  in_record_ = record;
+}
+
+void ContactStage::groupForces(int grp, GroupPoses& poses) {
+  // groundContacts + forces of apply for the group's ground shapes, body by body (runs_), with
+  // the poses of pass 1 for kinematics(): a body whose ball (its origin, own_reach_) is clear of
+  // the ground has no contact, a shape whose ball is clear neither (at record the feet's are
+  // placed all the same: footLoads reads them).
+  const Ground& g = *in_ground_;
+  const bool record = in_record_;
+  std::vector<Contact>& out = record ? recorded_ : scratch_;
+  int n = group_shape_[grp];
+  for (int r = group_run_[grp]; r < group_run_[grp + 1]; ++r) {
+    const BodyRun& run = runs_[r];
+    const int rb = run.rbody;
+    if (!(record && run.foot) && GroundCull::clear(g, poses.origin(rb), own_reach_[rb])) continue;
+    const WorldMotion B = poses.world(rb);
+    Vec3 nB = Vec3::Zero(), fB = Vec3::Zero();  // the body's contact force, world axes, about its origin
+    for (int i = run.s0; i < run.s1; ++i) {
+      const int k = ground_shapes_[i];
+      const Placed& p = placed_[k];
+      const Vec3 centre = B.r + B.R * p.center;
+      if (!(record && p.foot) && GroundCull::clear(g, centre, p.radius)) continue;
+      WorldShape& w = world_[k];
+      w.c = centre;
+      if (!p.sphere) w.R.noalias() = B.R * p.axes;
+      w.a = shapes_->shapes[k].semi_axes;
+      const ContactGeometry c = shapeGroundContact(w, g);
+      if (!(c.depth > 0.0)) continue;
+      Contact& o = out[n++];
+      o.body = shapes_->shapes[k].body;
+      o.other = -1;
+      o.shape = k;
+      o.other_shape = -1;
+      o.point = c.point;
+      o.normal = c.normal;
+      o.depth = c.depth;
+      const Vec3 x = c.point - B.r;  // from the body origin
+      const CompliantForce f =
+          compliantContactForce(in_settings_->compliant, g.friction, c.depth, c.normal, B.u + B.w.cross(x));
+      if (record) o.point_body = r_->X_body[o.body].point(B.R.transpose() * x);
+      o.normal_force = f.normal;
+      o.friction = f.friction;
+      const Vec3 F = o.force();
+      nB += x.cross(F);
+      fB += F;
+    }
+    poses.addForce(rb, nB, fB);
+  }
+  group_count_[grp] = n - group_shape_[grp];
+}
+
+void ContactStage::endInSolve() {
+  if (!in_record_) return;
+  int n = 0;
+  for (size_t grp = 0; grp < group_count_.size(); ++grp) {
+    const auto from = recorded_.begin() + group_shape_[grp];
+    if (group_shape_[grp] != n) std::copy(from, from + group_count_[grp], recorded_.begin() + n);
+    n += group_count_[grp];
+  }
+  recorded_count_ = n;
+  footLoads(*in_ground_);
 }
 
 void ContactStage::apply(const Data& data, const Ground& ground, const ContactSettings& s, ExternalForces& fext,

@@ -24,6 +24,7 @@
 
 #include <vector>
 
+#include "core/algorithms/group_forces.hpp"
 #include "core/contact/broad_phase.hpp"
 #include "core/contact/collision.hpp"
 #include "core/contact/contact_settings.hpp"
@@ -62,7 +63,7 @@ struct FootLoad {
   int contacts = 0;            ///< ground contacts of the foot
 };
 
-class ContactStage {
+class ContactStage : public GroupForceSource {
  public:
   static constexpr int kPairsPerShape = 4;
 
@@ -90,6 +91,21 @@ class ContactStage {
   /// footLoads()). ground: checked (unit normal). No allocation.
   void apply(const Data& data, const Ground& ground, const ContactSettings& s,
              ExternalForces& fext, bool record);
+
+  /// The same contacts, forces and outputs computed inside the solve instead (group_forces.hpp):
+  /// the stage is the solve's GroupForceSource, and each group's contacts come from pass 1's
+  /// poses, with no kinematics() of its own. Possible for ground contacts only (segment
+  /// contacts place every shape before the broad phase) and without other external forces
+  /// needing data's poses (the caller's).
+  bool inSolve(const Ground& g, const ContactSettings& s) const { return g.enabled && !segmentsOn(s); }
+  /// Before such a solve: the settings of its groupForces calls; record as apply's.
+  void beginInSolve(const Ground& g, const ContactSettings& s, bool record);
+  /// GroupForceSource: group g's ground contacts and their compliant forces (the contacts of
+  /// apply, in the same order, to rounding). No allocation.
+  void groupForces(int g, GroupPoses& poses) override;
+  /// After the solve: with record, the groups' contacts together and the foot loads (apply's
+  /// outputs).
+  void endInSolve();
 
   /// The rigid model's half of apply (core/contact/rigid_step.hpp): the contacts at the state in
   /// `data` (forwardKinematics of the reduced model with v, every body) become the recorded
@@ -161,6 +177,17 @@ class ContactStage {
   /// Per group of the reduced model's trees (treeGroups) + 1: the first index of its shapes in
   /// ground_shapes_ (which is in the order of the shapes' reduced bodies).
   std::vector<int> group_shape_;
+  std::vector<double> own_reach_;   ///< per reduced body: max |centre| + radius of its ground shapes
+  std::vector<int> group_count_;    ///< per group: contacts of the last groupForces
+  struct BodyRun {
+    int rbody, s0, s1;  ///< ground_shapes_[s0, s1) are on the reduced body rbody
+    bool foot;          ///< one of them is a foot's
+  };
+  std::vector<BodyRun> runs_;       ///< in ground_shapes_ order
+  std::vector<int> group_run_;      ///< per group + 1: its first run
+  const Ground* in_ground_ = nullptr;  ///< beginInSolve's settings
+  const ContactSettings* in_settings_ = nullptr;
+  bool in_record_ = false;
   static constexpr int kMaxParts = 64;  ///< (Workers' most threads)
   int part_start_[kMaxParts] = {}, part_count_[kMaxParts] = {};  ///< groundContactsByGroup's parts
 };

@@ -50,10 +50,12 @@ void PrescribedDynamics::setSolver(AccelerationSolver solver, int max_prescribed
 }
 
 int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX& v, const DofTargets& targets,
-                                   const ExternalForces* fext, double t, bool torques) {
+                                   const ExternalForces* fext, double t, bool torques, GroupForceSource* source) {
+  if (source && !takesGroupForces())
+    throw std::invalid_argument("PrescribedDynamics: a GroupForceSource needs the ABA algorithm and the hybrid solver");
   const int m = targets.prescribedCount();
   LagrangeDynamics* lag = fd_.lagrange();
-  if (m == 0) {
+  if (m == 0 && !source) {
     if (lag) lag->releaseAllDofs();
     qdd_ = fd_(model, q, v, targets.tau, fext, t);
     tau_ = targets.tau;
@@ -61,7 +63,7 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
     switch (fd_.algorithm()) {
       case Algorithm::ABA:
         hybridDynamics(model, fd_.data(), hybrid_, q, v, targets.tau, targets.qdd, targets.prescribed, fext,
-                       torques);
+                       torques, source);
         qdd_ = hybrid_.qdd;
         tau_ = hybrid_.tau;
         break;

@@ -66,11 +66,17 @@ class PrescribedDynamics {
   /// torques = false: the forces of prescribed DOFs are not asked for (an integrator's inner
   /// stage); the ABA route then leaves tau() NaN at DOFs of wholly prescribed subtrees
   /// (hybridDynamics), the others compute them anyway. Accelerations are the same.
+  /// source (or nullptr; only if takesGroupForces()): forces computed inside the solve from its
+  /// pass 1 (group_forces.hpp), added to fext's.
   /// Returns the number of prescribed DOFs. No allocation after the first call.
   /// Throws std::runtime_error from the test-force solver (more prescribed DOFs than its
   /// capacity, or a prescribed DOF without inertia).
   int operator()(const Model& model, const VecX& q, const VecX& v, const DofTargets& targets,
-                 const ExternalForces* fext = nullptr, double t = 0.0, bool torques = true);
+                 const ExternalForces* fext = nullptr, double t = 0.0, bool torques = true,
+                 GroupForceSource* source = nullptr);
+  /// Can a solve take a GroupForceSource? (ABA with the hybrid solver: one hybridDynamics call
+  /// per solve, also with nothing prescribed.)
+  bool takesGroupForces() const { return solver_ == AccelerationSolver::Hybrid && algorithm() == Algorithm::ABA; }
 
   const VecX& qdd() const { return qdd_; }
   const VecX& tau() const { return tau_; }

@@ -8,8 +8,9 @@
 //   one dynamics evaluation (evaluate):
 //       controlAccelerations -> limits.engage -> external forces on the reduced bodies
 //       (applied point forces, then the contact stage: collide -> compliant forces,
-//       core/contact/contact_stage.hpp) -> prescribed dynamics -> limits.pivot (+ re-solve,
-//       until consistent) -> finite check -> record
+//       core/contact/contact_stage.hpp; ground contacts alone under hybrid ABA: inside the
+//       solve, from its pass 1) -> prescribed dynamics -> limits.pivot (+ re-solve, until
+//       consistent) -> finite check -> record
 #include "core/sim/simulator.hpp"
 
 #include <algorithm>
@@ -191,11 +192,20 @@ struct Simulator::Impl {
 
   /// External forces on the reduced bodies at the state (qs, vs): the applied point forces
   /// and the contact forces; nullptr if there are none. record: the contacts are the outputs.
-  const ExternalForces* reducedExternalForces(const VecX& qs, const VecX& vs, bool record, bool with_contact) {
+  /// Ground contacts alone, under the hybrid ABA solve, are computed inside the solve from its
+  /// pass 1 instead (contact_stage.hpp inSolve): then source is the contact stage.
+  const ExternalForces* reducedExternalForces(const VecX& qs, const VecX& vs, bool record, bool with_contact,
+                                              GroupForceSource*& source) {
     ContactStage& cs = red->contact;
     const bool touching = with_contact && cs.active(ground, contact);
+    source = nullptr;
     if (record && !touching) cs.clearRecord();
     if (ext.empty() && !touching) return nullptr;
+    if (ext.empty() && cs.inSolve(ground, contact) && red->dynamics.takesGroupForces()) {
+      cs.beginInSolve(ground, contact, record);
+      source = &cs;
+      return nullptr;
+    }
     Data& data = red->dynamics.data();
     if (touching)  // the applied forces need every body's pose; the contacts maybe not (ground culling)
       cs.kinematics(data, qs, vs, ground, contact, record, !ext.empty());
@@ -221,9 +231,10 @@ struct Simulator::Impl {
 
   /// One prescribed-dynamics solve with the current targets; returns the prescribed count.
   /// torques = false: the prescribed DOFs' forces are not needed (PrescribedDynamics).
-  int solve(const VecX& qs, const VecX& vs, double ts, const ExternalForces* fe, bool torques = true) {
+  int solve(const VecX& qs, const VecX& vs, double ts, const ExternalForces* fe, bool torques = true,
+            GroupForceSource* source = nullptr) {
     ++solves_step;
-    return red->dynamics(red->r.model, qs, vs, red->targets, fe, ts, torques);
+    return red->dynamics(red->r.model, qs, vs, red->targets, fe, ts, torques, source);
   }
 
   /// Forward dynamics of the reduced model at one integrator stage (time ts).
@@ -234,15 +245,17 @@ struct Simulator::Impl {
     const int bad = controlAccelerations(controls, s.r, qs, vs, ts, trackingT(), s.targets);
     if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
     const int candidates = limits_on ? s.limits.engage(s.r.model, qs, vs, limitT(), s.targets) : 0;
-    const ExternalForces* fe = reducedExternalForces(qs, vs, record, with_contact);
+    GroupForceSource* source;  // the contacts inside the solve (or nullptr)
+    const ExternalForces* fe = reducedExternalForces(qs, vs, record, with_contact, source);
     // The joint forces are outputs of the recorded stage only; a limit's pivot reads its own.
     const bool torques = record || candidates > 0;
-    int m = solve(qs, vs, ts, fe, torques);
+    int m = solve(qs, vs, ts, fe, torques, source);
     // A limit can only push, a released one must not leave faster than its law: flip one
     // violator and solve again until none is left (least-index pivoting, limits.hpp; the
     // cap only guards against cycling on rounding).
     for (int p = 0; p < 4 * candidates && s.limits.pivot(s.dynamics.qdd(), s.dynamics.tau(), s.targets); ++p)
-      m = solve(qs, vs, ts, fe);
+      m = solve(qs, vs, ts, fe, true, source);
+    if (source) s.contact.endInSolve();
     checkFinite(s.dynamics.qdd(), "dynamics gave a non-finite acceleration");
     // (with nothing prescribed tau is the applied torques, checked where they are set)
     if (torques && m > 0) checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
