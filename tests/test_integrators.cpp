@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/human/human.hpp"
+#include "core/multibody/reduce.hpp"
 #include "core/multibody/sample_models.hpp"
 #include "tests/util.hpp"
 
@@ -295,5 +297,45 @@ TEST(Integrators, NamesRoundTripAndBadNamesAreRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("\"verlet\""), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("rk4"), std::string::npos);
+  }
+}
+
+// The integrators sweep the joints in runs (IntegratorWorkspace: consecutive vector-space joints
+// as one loop, the Lie-group joints one by one): the same numbers as Model::integrate and
+// Model::dexpInv, bit for bit, on a model that mixes every joint type in every order, and on a
+// scene of two humans with a welded joint (reduceModel).
+TEST(Integrators, RunsGiveModelIntegrateAndDexpInvBitForBit) {
+  Model mixed;
+  const Inertia I = box(1.0, Vec3(0.1, 0.2, 0.3));
+  const Transform X(Mat3::Identity(), Vec3(0.1, 0.0, 0.2));
+  int p = mixed.addBody(-1, Joint::free(), Transform(), I, "b0", "j0");
+  p = mixed.addBody(p, Joint::revolute(Vec3::UnitZ()), X, I, "b1", "j1");
+  p = mixed.addBody(p, Joint::prismatic(Vec3::UnitX()), X, I, "b2", "j2");
+  p = mixed.addBody(p, Joint::spherical(), X, I, "b3", "j3");
+  p = mixed.addBody(p, Joint::fixed(), X, I, "b4", "j4");
+  p = mixed.addBody(p, Joint::universal(Vec3::UnitX(), Vec3::UnitY()), X, I, "b5", "j5");
+  mixed.addBody(1, Joint::revolute(Vec3::UnitY()), X, I, "b6", "j6");  // not after its parent's DOFs
+  std::vector<HumanParams> two(2);
+  const Model scene = buildScene(two);
+  std::vector<char> locked(scene.nv, 0);
+  locked[scene.dofIndex("h0/r_knee_flexion")] = 1;
+  const Model reduced = reduceModel(scene, locked, scene.neutral(), true).model;
+  std::mt19937 rng(3);
+  for (const Model* m : {&static_cast<const Model&>(mixed), &scene, &reduced}) {
+    const IntegratorWorkspace w(*m);
+    for (int trial = 0; trial < 50; ++trial) {
+      VecX q = m->randomConfiguration(rng);
+      const VecX v = randomVector(rng, m->nv, 3.0), u = randomVector(rng, m->nv, 0.1);
+      const double dt = 1e-3 * (1 + trial);
+      VecX a(m->nq), b(m->nq), da(m->nv), db(m->nv);
+      m->integrate(q, v, dt, a);
+      w.integrate(*m, q, v, dt, b);
+      ASSERT_TRUE((a.array() == b.array()).all()) << "trial " << trial;
+      m->dexpInv(u, v, da);
+      w.dexpInv(*m, u, v, db);
+      ASSERT_TRUE((da.array() == db.array()).all()) << "trial " << trial;
+      w.integrate(*m, q, v, dt, q);  // in place, as semi-implicit Euler calls it
+      ASSERT_TRUE((q.array() == a.array()).all()) << "trial " << trial;
+    }
   }
 }

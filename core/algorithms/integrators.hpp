@@ -23,13 +23,27 @@ IntegratorType integratorFromName(const std::string& name);
 struct IntegratorWorkspace {
   explicit IntegratorWorkspace(const Model& model);
   VecX q0, v0, qs, vs, u, a[4], du[4];
+
+  /// qout = q (+) dt v and out = dexp_{-x}^{-1}(xi): Model::integrate and Model::dexpInv bit for
+  /// bit, over the runs below (for the human: 15 of 16 joints in one run), not joint by joint.
+  void integrate(const Model& model, const VecX& q, const VecX& v, double dt, VecX& qout) const;
+  void dexpInv(const Model& model, const VecX& x, const VecX& xi, VecX& out) const;
+
+ private:
+  /// Consecutive joints in vector spaces (revolute, prismatic, universal, Euler: nq = nv,
+  /// q (+) dt v = q + v dt, dexpInv = identity) as one run of n coordinates from q index iq and
+  /// v index iv; a Lie-group joint (spherical, free) as its own entry, body >= 0.
+  struct Run {
+    int body, iq, iv, n;
+  };
+  std::vector<Run> runs_;
 };
 
 template <class FD>
 void stepSemiImplicitEuler(const Model& model, IntegratorWorkspace& w, VecX& q, VecX& v, double dt, FD&& fd) {
   fd(q, v, w.a[0]);
   v += dt * w.a[0];
-  model.integrate(q, v, dt, q);
+  w.integrate(model, q, v, dt, q);
 }
 
 template <class FD>
@@ -45,14 +59,14 @@ void stepRK4(const Model& model, IntegratorWorkspace& w, VecX& q, VecX& v, doubl
     } else {
       w.u = (c[s] * dt) * w.du[s - 1];
       w.vs = w.v0 + (c[s] * dt) * w.a[s - 1];
-      model.integrate(w.q0, w.u, 1.0, w.qs);
+      w.integrate(model, w.q0, w.u, 1.0, w.qs);
     }
     fd(w.qs, w.vs, w.a[s]);
-    model.dexpInv(w.u, w.vs, w.du[s]);
+    w.dexpInv(model, w.u, w.vs, w.du[s]);
   }
   w.u = (dt / 6.0) * (w.du[0] + 2.0 * w.du[1] + 2.0 * w.du[2] + w.du[3]);
   v = w.v0 + (dt / 6.0) * (w.a[0] + 2.0 * w.a[1] + 2.0 * w.a[2] + w.a[3]);
-  model.integrate(w.q0, w.u, 1.0, q);
+  w.integrate(model, w.q0, w.u, 1.0, q);
 }
 
 template <class FD>
