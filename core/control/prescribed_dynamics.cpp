@@ -55,6 +55,8 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
     throw std::invalid_argument("PrescribedDynamics: a GroupForceSource needs the ABA algorithm and the hybrid solver");
   const int m = targets.prescribedCount();
   LagrangeDynamics* lag = fd_.lagrange();
+  qdd_out_ = &qdd_;
+  tau_out_ = &tau_;
   if (m == 0 && !source) {
     if (lag) lag->releaseAllDofs();
     qdd_ = fd_(model, q, v, targets.tau, fext, t);
@@ -62,11 +64,12 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
   } else if (solver_ == AccelerationSolver::Hybrid) {
     switch (fd_.algorithm()) {
       case Algorithm::ABA:
+        // (its outputs as they are: a prescribed DOF's qdd is the target exactly, no copies)
         hybridDynamics(model, fd_.data(), hybrid_, q, v, targets.tau, targets.qdd, targets.prescribed, fext,
                        torques, source);
-        qdd_ = hybrid_.qdd;
-        tau_ = hybrid_.tau;
-        break;
+        qdd_out_ = &hybrid_.qdd;
+        tau_out_ = &hybrid_.tau;
+        return m;
       case Algorithm::Lagrange:  // prescribed DOFs as extra rows of their joints' blocks
         lag->releaseAllDofs();
         for (int k = 0; k < model.nv; ++k)

@@ -54,6 +54,8 @@ class PrescribedDynamics {
   PrescribedDynamics(const Model& model, Algorithm algorithm, AccelerationSolver solver = AccelerationSolver::Hybrid,
                      int max_prescribed = -1);
 
+  PrescribedDynamics(const PrescribedDynamics&) = delete;  // (qdd() and tau() point into it)
+  PrescribedDynamics& operator=(const PrescribedDynamics&) = delete;
   Algorithm algorithm() const { return fd_.algorithm(); }
   AccelerationSolver solver() const { return solver_; }
   /// Switches the solver; for the test-force solver makes room for max_prescribed prescribed
@@ -78,8 +80,8 @@ class PrescribedDynamics {
   /// per solve, also with nothing prescribed.)
   bool takesGroupForces() const { return solver_ == AccelerationSolver::Hybrid && algorithm() == Algorithm::ABA; }
 
-  const VecX& qdd() const { return qdd_; }
-  const VecX& tau() const { return tau_; }
+  const VecX& qdd() const { return *qdd_out_; }
+  const VecX& tau() const { return *tau_out_; }
   /// The reduced-coordinate workspace (kinematics of the last call).
   Data& data() { return fd_.data(); }
 
@@ -94,6 +96,8 @@ class PrescribedDynamics {
   MatX M_;                  ///< CRBA + hybrid: M with the prescribed rows and columns replaced by identity
   Eigen::LLT<MatX> M_llt_;  ///< its factor (both sized on the first CRBA call, like Data::M)
   VecX qdd_, tau_;
+  const VecX* qdd_out_ = &qdd_;  ///< the last call's outputs: qdd_, tau_ or the hybrid workspace's
+  const VecX* tau_out_ = &tau_;
 };
 
 }  // namespace anthrodyn
