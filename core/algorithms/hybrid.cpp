@@ -51,23 +51,21 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     B.o = P ? Vec3(P->o + B.d) : Vec3::Zero();  // (GroupPoses)
     B.root = P ? P->root : i - b;
     const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
-    double S[36];
-    int nf = 0, np = 0, colP[6];
-    for (int k = 0; k < nvi; ++k) {
-      const Eigen::Map<const Motion> Sk(B.S + 6 * k);
+    int nf = 0;
+    for (int k = 0; k < nvi; ++k) nf += !prescribed[k0 + k];
+    for (int k = 0, f = 0, p = nf; k < nvi; ++k) {
       if (prescribed[k0 + k]) {
-        B.c.noalias() += Sk * qdd_des[k0 + k];  // c' = c + S_P qdd_P
-        colP[np++] = k;
+        B.c.noalias() += Eigen::Map<const Motion>(B.S + 6 * k) * qdd_des[k0 + k];  // c' = c + S_P qdd_P
+        B.col[p++] = k;
       } else {
-        Eigen::Map<Motion>(S + 6 * nf) = Sk;
-        B.col[nf++] = k;
+        B.col[f++] = k;
       }
     }
-    if (np > 0 && nf > 0) {  // force columns first, then the prescribed ones
-      for (int k = 0; k < np; ++k) Eigen::Map<Motion>(S + 6 * (nf + k)) = Eigen::Map<const Motion>(B.S + 6 * colP[k]);
-      std::copy(S, S + 6 * nvi, B.S);
+    if (nf > 0 && nf < nvi) {  // force columns first, then the prescribed ones
+      double S[36];
+      for (int k = 0; k < nvi; ++k) Eigen::Map<Motion>(S + 6 * k) = Eigen::Map<const Motion>(B.S + 6 * B.col[k]);
+      for (int k = 0; k < nvi; ++k) Eigen::Map<Motion>(B.S + 6 * k) = Eigen::Map<const Motion>(S + 6 * k);
     }
-    for (int k = 0; k < np; ++k) B.col[nf + k] = colP[k];
     B.n = nf;
   }
   if (fext) detail::externalForceStep(model, W, b, e, *fext);
@@ -110,6 +108,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
   // One group of whole trees at a time through all passes, in each tree's reference frame,
   // per-body state in its thread's scratch (entry i - b for body i), as in aba().
   const int groups = static_cast<int>(data.groups.size()) - 1;
+  ws.qdd = qdd_des;  // the prescribed DOFs' accelerations; pass 3 writes the force DOFs'
   forEachPart(data.workers, groups, [&](int g0, int g1, int part) {
     for (int g = g0; g < g1; ++g) {
       const int b = data.groups[g], e = data.groups[g + 1];
@@ -127,7 +126,6 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
         const ArticulatedBody* P = parentOf(i);
         const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
         if (B.rigid) {  // every DOF prescribed here and below: only tau_P = S_P^T (Ic a + pA) to find
-          for (int k = 0; k < nvi; ++k) ws.qdd[k0 + k] = qdd_des[k0 + k];
           if (!torques) {  // nothing below needs this body's acceleration
             for (int k = 0; k < nvi; ++k) ws.tau[k0 + k] = kNotComputed;
             continue;
@@ -148,7 +146,6 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
           for (int k = 0; k < B.n; ++k) ws.qdd[k0 + B.col[k]] = qF[k];
         }
         for (int k = 0; k < B.n; ++k) ws.tau[k0 + B.col[k]] = tau[k0 + B.col[k]];
-        for (int k = B.n; k < nvi; ++k) ws.qdd[k0 + B.col[k]] = qdd_des[k0 + B.col[k]];
         if (B.n < nvi) {
           Force f;
           kernels::inertiaApply(B.IA.data(), B.a.data(), B.pA.data(), f.data());  // f_i = IA_i a_i + pA_i
