@@ -36,25 +36,28 @@ std::vector<char> Controls::lockedMask() const {
 int controlAccelerations(const Controls& controls, const ReducedModel& r, const VecX& q, const VecX& v, double t,
                          double T, DofTargets& out) {
   const double kd = 2.0 / T, kp = 1.0 / (T * T), kv = 1.0 / T;  // the laws' gains, divided once
+  const int* vmap = r.vmap.data();
+  const int* coordinate = r.coordinate.data();
+  const ControlMode* mode = controls.mode.data();
+  const double* target = controls.target.data();
+  double* tau_out = out.tau.data();
+  double* qdd_out = out.qdd.data();
+  char* prescribed_out = out.prescribed.data();
   for (int k = 0; k < r.model.nv; ++k) {
-    const int d = r.vmap[k];
-    out.tau[k] = 0.0;
-    out.qdd[k] = 0.0;
-    out.prescribed[k] = 0;
-    switch (controls.mode[d]) {
-      case ControlMode::Free: break;
-      case ControlMode::Torque: out.tau[k] = controls.target[d]; break;
-      case ControlMode::Locked: out.prescribed[k] = 1; break;  // kept-locked DOF (Lagrange path): a = 0
-      case ControlMode::Acceleration:
-        out.prescribed[k] = 1;
-        out.qdd[k] = controls.target[d];
+    const int d = vmap[k];
+    double tau = 0.0, qdd = 0.0;  // each output written once
+    char prescribed = 1;
+    switch (mode[d]) {
+      case ControlMode::Free: prescribed = 0; break;
+      case ControlMode::Torque:
+        prescribed = 0;
+        tau = target[d];
         break;
-      case ControlMode::Velocity:  // first order: v -> v* with time constant T
-        out.prescribed[k] = 1;
-        out.qdd[k] = (controls.target[d] - v[k]) * kv;
-        break;
+      case ControlMode::Locked: break;  // kept-locked DOF (Lagrange path): a = 0
+      case ControlMode::Acceleration: qdd = target[d]; break;
+      case ControlMode::Velocity: qdd = (target[d] - v[k]) * kv; break;  // first order: v -> v* with time constant T
       case ControlMode::Angle: {  // critically damped: e'' + 2/T e' + e/T^2 = 0
-        double qd = controls.target[d], vd = 0.0, add = 0.0;
+        double qd = target[d], vd = 0.0, add = 0.0;
         if (const AngleTrajectory& f = controls.trajectory[d]) {
           const double h = kTrajectoryStep;
           const double fm = f(t - h), f0 = f(t), fp = f(t + h);
@@ -63,11 +66,13 @@ int controlAccelerations(const Controls& controls, const ReducedModel& r, const 
           vd = (fp - fm) / (2.0 * h);
           add = (fp - 2.0 * f0 + fm) / (h * h);
         }
-        out.prescribed[k] = 1;
-        out.qdd[k] = add + kd * (vd - v[k]) + (qd - q[r.coordinate[k]]) * kp;
+        qdd = add + kd * (vd - v[k]) + (qd - q[coordinate[k]]) * kp;
         break;
       }
     }
+    tau_out[k] = tau;
+    qdd_out[k] = qdd;
+    prescribed_out[k] = prescribed;
   }
   return -1;
 }
