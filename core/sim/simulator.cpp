@@ -192,8 +192,10 @@ struct Simulator::Impl {
 
   /// External forces on the reduced bodies at the state (qs, vs): the applied point forces
   /// and the contact forces; nullptr if there are none. record: the contacts are the outputs.
-  /// Ground contacts alone, under the hybrid ABA solve, are computed inside the solve from its
-  /// pass 1 instead (contact_stage.hpp inSolve): then source is the contact stage.
+  /// Ground contacts alone, under the hybrid ABA solve with something prescribed, are computed
+  /// inside the solve from its pass 1 instead (contact_stage.hpp inSolve): then source is the
+  /// contact stage. (With nothing prescribed the solve is aba's, faster than hybridDynamics by
+  /// about what the route saves when few bodies touch.)
   const ExternalForces* reducedExternalForces(const VecX& qs, const VecX& vs, bool record, bool with_contact,
                                               GroupForceSource*& source) {
     ContactStage& cs = red->contact;
@@ -201,7 +203,8 @@ struct Simulator::Impl {
     source = nullptr;
     if (record && !touching) cs.clearRecord();
     if (ext.empty() && !touching) return nullptr;
-    if (ext.empty() && cs.inSolve(ground, contact) && red->dynamics.takesGroupForces()) {
+    if (ext.empty() && cs.inSolve(ground, contact) && red->dynamics.takesGroupForces() &&
+        red->targets.prescribedCount() > 0) {
       cs.beginInSolve(ground, contact, record);
       source = &cs;
       return nullptr;
