@@ -59,7 +59,7 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
   tau_out_ = &tau_;
   if (m == 0 && !source) {
     if (lag) lag->releaseAllDofs();
-    qdd_ = fd_(model, q, v, targets.tau, fext, t);
+    qdd_out_ = &fd_(model, q, v, targets.tau, fext, t);  // (its own output, read where it is)
     tau_ = targets.tau;
   } else if (solver_ == AccelerationSolver::Hybrid) {
     switch (fd_.algorithm()) {
