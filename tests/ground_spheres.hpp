@@ -1,9 +1,12 @@
-// Test helper shared by the contact tests: ground-contact spheres on one body.
+// Test helpers shared by the contact tests: ground-contact spheres on one body, random grounds.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include <random>
+
+#include "core/contact/ground.hpp"
 #include "core/contact/shapes.hpp"
 
 namespace anthrodyn::test {
@@ -23,6 +26,17 @@ inline ContactShapes groundSpheres(int body, const std::vector<Vec3>& centres, d
   }
   shapes.feet = {body};
   return shapes;
+}
+
+/// A ground tilted by up to ~`tilt` rad (normal (tilt u, tilt u', 1), normalised), height in
+/// [-height, height] m.
+inline Ground randomGround(std::mt19937& rng, double tilt, double height) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Ground g;
+  g.enabled = true;
+  g.normal = Vec3(tilt * u(rng), tilt * u(rng), 1.0);
+  g.height = height * u(rng);
+  return checkedGround(g);
 }
 
 }  // namespace anthrodyn::test

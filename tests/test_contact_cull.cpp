@@ -46,14 +46,7 @@ VecX randomPose(const Model& m, std::mt19937& rng) {
 }
 
 /// A ground tilted up to ~0.2 rad, height in [-0.1, 0.1] m.
-Ground randomGround(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Ground g;
-  g.enabled = true;
-  g.normal = Vec3(0.2 * u(rng), 0.2 * u(rng), 1.0);
-  g.height = 0.1 * u(rng);
-  return checkedGround(g);
-}
+Ground randomGround(std::mt19937& rng) { return test::randomGround(rng, 0.2, 0.1); }
 
 bool same(const Vec3& a, const Vec3& b) { return (a.array() == b.array()).all(); }
 

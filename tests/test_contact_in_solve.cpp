@@ -15,6 +15,7 @@
 #include "core/multibody/reduce.hpp"
 #include "core/sim/scenarios.hpp"
 #include "tests/alloc_counter.hpp"
+#include "tests/ground_spheres.hpp"
 #include "tests/util.hpp"
 
 using namespace anthrodyn;
@@ -41,15 +42,6 @@ VecX threeHumansPose(const Model& m, std::mt19937& rng) {
     }
   }
   return q;
-}
-
-Ground tiltedGround(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Ground g;
-  g.enabled = true;
-  g.normal = Vec3(0.15 * u(rng), 0.15 * u(rng), 1.0);
-  g.height = 0.05 * u(rng);
-  return checkedGround(g);
 }
 
 double largest(const VecX& x) { return x.cwiseAbs().maxCoeff(); }
@@ -86,7 +78,7 @@ TEST(ContactInSolve, GivesTheStageRoutesContactsForcesAndAccelerations) {
     for (int trial = 0; trial < 400; ++trial) {
       VecX qf = threeHumansPose(full, rng), q(m.nq), v(m.nv);
       gatherState(r, qf, test::randomVector(rng, full.nv), q, v);
-      const Ground g = tiltedGround(rng);
+      const Ground g = test::randomGround(rng, 0.15, 0.05);  // tilted up to ~0.15 rad
       const bool record = trial % 2 == 0;
       // a random half of the DOFs prescribed (the free roots' too, now and then)
       std::vector<char> prescribed(m.nv, 0);

@@ -116,6 +116,16 @@ void ContactStage::placeShapes(const Data& data) {
     placeShape(data, static_cast<int>(k), data.X0[placed_[k].rbody].pointInverse(placed_[k].center));
 }
 
+void ContactStage::setGroundContact(Contact& o, int k, const ContactGeometry& c) const {
+  o.body = shapes_->shapes[k].body;
+  o.other = -1;
+  o.shape = k;
+  o.other_shape = -1;
+  o.point = c.point;
+  o.normal = c.normal;
+  o.depth = c.depth;
+}
+
 int ContactStage::groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed,
                                  bool record, int s0, int s1) {
   for (int i = s0; i < s1; ++i) {
@@ -127,14 +137,7 @@ int ContactStage::groundContacts(const Data& data, const Ground& g, std::vector<
     if (!placed) placeShape(data, k, centre);
     const ContactGeometry c = shapeGroundContact(world_[k], g);
     if (!(c.depth > 0.0)) continue;
-    Contact& o = out[n++];
-    o.body = shapes_->shapes[k].body;
-    o.other = -1;
-    o.shape = k;
-    o.other_shape = -1;
-    o.point = c.point;
-    o.normal = c.normal;
-    o.depth = c.depth;
+    setGroundContact(out[n++], k, c);
   }
   return n;
 }
@@ -321,13 +324,7 @@ void ContactStage::groupForces(int grp, GroupPoses& poses) {
       const ContactGeometry c = shapeGroundContact(w, g);
       if (!(c.depth > 0.0)) continue;
       Contact& o = out[n++];
-      o.body = shapes_->shapes[k].body;
-      o.other = -1;
-      o.shape = k;
-      o.other_shape = -1;
-      o.point = c.point;
-      o.normal = c.normal;
-      o.depth = c.depth;
+      setGroundContact(o, k, c);
       const Vec3 x = c.point - B.r;  // from the body origin
       const CompliantForce f =
           compliantContactForce(in_settings_->compliant, g.friction, c.depth, c.normal, B.u + B.w.cross(x));

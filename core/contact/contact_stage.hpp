@@ -142,6 +142,8 @@ class ContactStage : public GroupForceSource {
   void placeShapes(const Data& data);
   void placeShape(const Data& data, int k, const Vec3& centre);
   int collide(const Data& data, const Ground& g, const ContactSettings& s, std::vector<Contact>& out, bool record);
+  /// o = shape k's ground contact c (no force yet).
+  void setGroundContact(Contact& o, int k, const ContactGeometry& c) const;
   /// Ground contacts of the ground shapes ground_shapes_[s0, s1) into out[n..]; returns the new n.
   int groundContacts(const Data& data, const Ground& g, std::vector<Contact>& out, int n, bool placed, bool record,
                      int s0, int s1);
