@@ -8,9 +8,9 @@
 //   one dynamics evaluation (evaluate):
 //       controlAccelerations -> limits.engage -> external forces on the reduced bodies
 //       (applied point forces, then the contact stage: collide -> compliant forces,
-//       core/contact/contact_stage.hpp; ground contacts alone under hybrid ABA: inside the
-//       solve, from its pass 1) -> prescribed dynamics -> limits.pivot (+ re-solve, until
-//       consistent) -> finite check -> record
+//       core/contact/contact_stage.hpp; ground contacts alone under hybrid ABA with DOFs
+//       prescribed: inside the solve, from its pass 1) -> prescribed dynamics -> limits.pivot
+//       (+ re-solve, until consistent) -> finite check -> record
 #include "core/sim/simulator.hpp"
 
 #include <algorithm>
