@@ -203,6 +203,54 @@ TEST(ContactStage, StandingHumanIsCarriedByTheGroundWithCopInsideTheSupportPolyg
   EXPECT_GT(worst_inside, 0.01);    // the CoP at least 1 cm inside the support polygon
 }
 
+// An unloaded foot's centre of pressure is its ground shape's point closest to the ground,
+// projected on the plane, at the step's recorded state (its first stage: the state before the
+// step), and reading it allocates nothing. Two standing humans lifted 0.3 m and turning, with
+// the RK4 and the semi-implicit Euler steps (the contacts inside the solve: their feet's poses
+// from pass 1).
+TEST(ContactStage, UnloadedFeetGetTheirClosestPointOfTheRecordedState) {
+  for (const IntegratorType integ : {IntegratorType::RK4, IntegratorType::SemiImplicitEuler}) {
+    auto sim = makeScenario("stand", 2);
+    sim->setIntegrator(integ);
+    const Model& m = sim->model();
+    VecX q = sim->q(), v = VecX::Zero(m.nv);
+    for (int h = 0; h < 2; ++h) {
+      q[m.idx_q[humanRoots(m)[h]] + 2] += 0.3;
+      v[kHumanDofs * h + 0] = 0.8;  // body-frame twist: roll, yaw
+      v[kHumanDofs * h + 2] = -0.6;
+    }
+    sim->setState(q, v);
+    sim->step(3);
+    const VecX q_recorded = sim->q();  // the next step's first stage
+    sim->step(1);
+    const Counts c = countAllocations([&] { sim->footLoads(); });
+    EXPECT_EQ(c.news + c.mallocs, 0);
+    Data d(m);
+    forwardKinematics(m, d, q_recorded);
+    const Ground& g = sim->ground();
+    ASSERT_EQ(sim->footLoads().size(), 4u);
+    for (const FootLoad& f : sim->footLoads()) {
+      EXPECT_EQ(f.contacts, 0);
+      EXPECT_EQ(f.force.norm(), 0.0);
+      double best = HUGE_VAL;
+      Vec3 cop = Vec3::Zero();
+      for (const ContactShape& s : sim->contactShapes().shapes) {
+        if (!s.ground || s.body != f.body) continue;
+        WorldShape w;
+        w.c = bodyPointWorld(d, s.body, s.center);
+        w.R = d.X0[s.body].E.transpose() * s.axes;
+        w.a = s.semi_axes;
+        const ContactGeometry cg = shapeGroundContact(w, g);
+        if (-cg.depth < best) best = -cg.depth, cop = cg.point;
+      }
+      ASSERT_LT(best, HUGE_VAL);
+      EXPECT_GT(best, 0.25);  // (lifted)
+      cop -= g.distance(cop) * g.normal;
+      EXPECT_LT((f.cop - cop).norm(), 1e-12) << "foot " << f.body;
+    }
+  }
+}
+
 TEST(ContactStage, StepWithContactDoesNotAllocate) {
   // Variants 4 and 5: the rigid model (rigid_step.hpp) under ABA and Lagrange.
   for (int variant = 0; variant < 6; ++variant) {
