@@ -4,6 +4,7 @@
 
 #include "core/algorithms/crba.hpp"
 #include "core/algorithms/rnea.hpp"
+#include "core/spatial/copy.hpp"
 
 namespace anthrodyn {
 
@@ -60,7 +61,7 @@ int PrescribedDynamics::operator()(const Model& model, const VecX& q, const VecX
   if (m == 0 && !source) {
     if (lag) lag->releaseAllDofs();
     qdd_out_ = &fd_(model, q, v, targets.tau, fext, t);  // (its own output, read where it is)
-    tau_ = targets.tau;
+    copyDoubles(targets.tau.data(), model.nv, tau_.data());
   } else if (solver_ == AccelerationSolver::Hybrid) {
     switch (fd_.algorithm()) {
       case Algorithm::ABA:

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "core/spatial/copy.hpp"
+
 namespace anthrodyn {
 
 namespace {
@@ -195,8 +197,8 @@ ReducedModel reduceModel(const Model& full, const std::vector<char>& locked, con
 
 void gatherState(const ReducedModel& r, const VecX& q, const VecX& v, VecX& qr, VecX& vr) {
   if (r.identity) {  // the same entries, without the index loads (a few % of a step of many humans)
-    std::copy(q.data(), q.data() + r.model.nq, qr.data());
-    std::copy(v.data(), v.data() + r.model.nv, vr.data());
+    copyDoubles(q.data(), r.model.nq, qr.data());
+    copyDoubles(v.data(), r.model.nv, vr.data());
     return;
   }
   for (int k = 0; k < r.model.nq; ++k) qr[k] = q[r.qmap[k]];
@@ -205,8 +207,8 @@ void gatherState(const ReducedModel& r, const VecX& q, const VecX& v, VecX& qr, 
 
 void scatterState(const ReducedModel& r, const VecX& qr, const VecX& vr, VecX& q, VecX& v) {
   if (r.identity) {
-    std::copy(qr.data(), qr.data() + r.model.nq, q.data());
-    std::copy(vr.data(), vr.data() + r.model.nv, v.data());
+    copyDoubles(qr.data(), r.model.nq, q.data());
+    copyDoubles(vr.data(), r.model.nv, v.data());
     return;
   }
   for (int k = 0; k < r.model.nq; ++k) q[r.qmap[k]] = qr[k];

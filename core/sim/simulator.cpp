@@ -24,6 +24,7 @@
 #include "core/contact/rigid_step.hpp"
 #include "core/multibody/reduce.hpp"
 #include "core/sim/step_outputs.hpp"
+#include "core/spatial/copy.hpp"
 
 namespace anthrodyn {
 
@@ -262,7 +263,7 @@ struct Simulator::Impl {
     checkFinite(s.dynamics.qdd(), "dynamics gave a non-finite acceleration");
     // (with nothing prescribed tau is the applied torques, checked where they are set)
     if (torques && m > 0) checkFinite(s.dynamics.tau(), "dynamics gave a non-finite joint torque");
-    a = s.dynamics.qdd();
+    copyDoubles(s.dynamics.qdd().data(), s.r.model.nv, a.data());  // (a: the integrator's stage, nv)
     if (record) out.record(s.r, a, s.dynamics.tau(), m);
     return fe;
   }

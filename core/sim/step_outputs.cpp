@@ -4,6 +4,7 @@
 
 #include "core/algorithms/kinematics.hpp"
 #include "core/algorithms/rnea.hpp"
+#include "core/spatial/copy.hpp"
 
 namespace anthrodyn {
 
@@ -26,16 +27,16 @@ void StepOutputs::clear(const VecX& q, const VecX& v) {
 }
 
 void StepOutputs::startStep(const VecX& q, const VecX& v) {
-  q_ = q;
-  v_ = v;
+  copyDoubles(q.data(), static_cast<int>(q.size()), q_.data());  // (sizes: the full model's, checked by the Simulator)
+  copyDoubles(v.data(), static_cast<int>(v.size()), v_.data());
   forces_valid_ = false;
 }
 
 void StepOutputs::record(const ReducedModel& r, const VecX& qdd, const VecX& tau, int prescribed) {
   prescribed_ = prescribed;
   if (r.identity) {  // nothing welded: every DOF is a reduced one
-    std::copy(qdd.data(), qdd.data() + r.model.nv, qdd_.data());
-    std::copy(tau.data(), tau.data() + r.model.nv, tau_.data());
+    copyDoubles(qdd.data(), r.model.nv, qdd_.data());
+    copyDoubles(tau.data(), r.model.nv, tau_.data());
     return;
   }
   qdd_.setZero();  // a welded DOF does not move; its holding torque comes from computeForces
