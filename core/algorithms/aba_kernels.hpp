@@ -58,7 +58,7 @@ namespace scalar {
 /// its upper triangle and mirrored, so IAp stays exactly symmetric. The nine cross products are
 /// scalar (neither Eigen's packets nor f64x2 lanes shorten them); X^T Ia X is assembled in a
 /// local and added to IAp with Eigen's packets.
-inline void shiftToParent(const double* Ia, const double* pa, const Vec3& d, double* IAp, double* pAp) {
+EIGEN_ALWAYS_INLINE void shiftToParent(const double* Ia, const double* pa, const Vec3& d, double* IAp, double* pAp) {
   const double d0 = d.x(), d1 = d.y(), d2 = d.z();
   double H[3][3], G[3][3];  // [column][row]
   for (int j = 0; j < 3; ++j) {
@@ -96,7 +96,7 @@ inline void shiftToParent(const double* Ia, const double* pa, const Vec3& d, dou
 
 /// shiftToParent for Ia = [0 0; 0 L] (a ball joint, aba_steps.hpp) and pa = [n; f]: with
 /// H = dx L, X^T Ia X = [H dx^T  H; H^T  L].
-inline void shiftLinearToParent(const Mat3& L, const Vec3& n, const Vec3& f, const Vec3& d, double* IAp, double* pAp) {
+EIGEN_ALWAYS_INLINE void shiftLinearToParent(const Mat3& L, const Vec3& n, const Vec3& f, const Vec3& d, double* IAp, double* pAp) {
   const double d0 = d.x(), d1 = d.y(), d2 = d.z();
   double H[3][3];  // [column][row]
   for (int j = 0; j < 3; ++j) {
