@@ -22,9 +22,8 @@ namespace anthrodyn {
 /// where a force on them goes. Valid only inside GroupForceSource::groupForces.
 class GroupPoses {
  public:
-  GroupPoses(ArticulatedBody* W, int b, int e) : W_(W), b_(b), e_(e) {}
-  int begin() const { return b_; }
-  int end() const { return e_; }
+  /// W: the group's scratch (entry i - b for body i).
+  GroupPoses(ArticulatedBody* W, int b) : W_(W), b_(b) {}
   /// Body i's origin in world coordinates.
   Vec3 origin(int i) const {
     const ArticulatedBody& B = body(i);
@@ -54,7 +53,7 @@ class GroupPoses {
  private:
   const ArticulatedBody& body(int i) const { return W_[i - b_]; }
   ArticulatedBody* W_;
-  int b_, e_;
+  int b_;
 };
 
 /// State-dependent external forces added inside hybridDynamics (see above).

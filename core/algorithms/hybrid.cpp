@@ -70,7 +70,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
   }
   if (fext) detail::externalForceStep(model, W, b, e, *fext);
   if (source) {  // the state's own forces from pass 1's poses (group_forces.hpp)
-    GroupPoses poses(W, b, e);
+    GroupPoses poses(W, b);
     source->groupForces(g, poses);
   }
   // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.

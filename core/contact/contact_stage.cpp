@@ -52,9 +52,6 @@ ContactStage::ContactStage(const Model& full, const ReducedModel& r, const Conta
     if (p.foot) keep[p.rbody] = 1;
   }
   cull_ = GroundCull(r.model, body, centre, radius, keep);
-  own_reach_.assign(r.model.nbodies(), -HUGE_VAL);
-  for (size_t k = 0; k < body.size(); ++k)
-    own_reach_[body[k]] = std::max(own_reach_[body[k]], centre[k].norm() + radius[k]);
   // The ground shapes of each group of trees, for groundContactsByGroup: a contiguous run of
   // ground_shapes_ (in body order; the human scenes list the foot spheres after the segments).
   const std::vector<int> groups = treeGroups(r.model);
@@ -299,7 +296,7 @@ void ContactStage::beginInSolve(const Ground& g, const ContactSettings& s, bool 
 
 void ContactStage::groupForces(int grp, GroupPoses& poses) {
   // groundContacts + forces of apply for the group's ground shapes, body by body (runs_), with
-  // the poses of pass 1 for kinematics(): a body whose ball (its origin, own_reach_) is clear of
+  // the poses of pass 1 for kinematics(): a body whose ball (its origin, GroundCull::ownReach) is clear of
   // the ground has no contact, a shape whose ball is clear neither (at record the feet's are
   // placed all the same: footLoads reads them).
   const Ground& g = *in_ground_;
@@ -309,9 +306,10 @@ void ContactStage::groupForces(int grp, GroupPoses& poses) {
   for (int r = group_run_[grp]; r < group_run_[grp + 1]; ++r) {
     const BodyRun& run = runs_[r];
     const int rb = run.rbody;
-    if (!(record && run.foot) && GroundCull::clear(g, poses.origin(rb), own_reach_[rb])) continue;
+    if (!(record && run.foot) && GroundCull::clear(g, poses.origin(rb), cull_.ownReach(rb))) continue;
     const WorldMotion B = poses.world(rb);
     Vec3 nB = Vec3::Zero(), fB = Vec3::Zero();  // the body's contact force, world axes, about its origin
+    const int n0 = n;
     for (int i = run.s0; i < run.s1; ++i) {
       const int k = ground_shapes_[i];
       const Placed& p = placed_[k];
@@ -335,7 +333,7 @@ void ContactStage::groupForces(int grp, GroupPoses& poses) {
       nB += x.cross(F);
       fB += F;
     }
-    poses.addForce(rb, nB, fB);
+    if (n > n0) poses.addForce(rb, nB, fB);  // (no shape of the body touched: nothing to add)
   }
   group_count_[grp] = n - group_shape_[grp];
 }

@@ -179,7 +179,6 @@ class ContactStage : public GroupForceSource {
   /// Per group of the reduced model's trees (treeGroups) + 1: the first index of its shapes in
   /// ground_shapes_ (which is in the order of the shapes' reduced bodies).
   std::vector<int> group_shape_;
-  std::vector<double> own_reach_;   ///< per reduced body: max |centre| + radius of its ground shapes
   std::vector<int> group_count_;    ///< per group: contacts of the last groupForces
   struct BodyRun {
     int rbody, s0, s1;  ///< ground_shapes_[s0, s1) are on the reduced body rbody

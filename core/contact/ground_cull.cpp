@@ -24,6 +24,7 @@ GroundCull::GroundCull(const Model& model, const std::vector<int>& body, const s
       world_(model.nbodies()) {
   for (size_t k = 0; k < body.size(); ++k)
     reach_[body[k]] = std::max(reach_[body[k]], centre[k].norm() + radius[k]);
+  own_reach_ = reach_;
   for (int i = 0; i < model.nbodies(); ++i) {
     if (!keep.empty() && keep[i]) kept_[i] = 1;
     slides_[i] = !translationFree(model.joints[i].type);

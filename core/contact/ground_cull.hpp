@@ -56,9 +56,13 @@ class GroundCull {
   /// The radius of body i's subtree ball (HUGE_VAL: a translating joint below; -HUGE_VAL: no
   /// ground shape in the subtree).
   double reach(int i) const { return reach_[i]; }
+  /// The radius of the ball about body i's origin holding its own ground shapes' balls
+  /// (-HUGE_VAL: none).
+  double ownReach(int i) const { return own_reach_[i]; }
 
  private:
   std::vector<double> reach_;   ///< per body
+  std::vector<double> own_reach_;  ///< per body: its own shapes only
   std::vector<char> slides_;    ///< per body: its joint translates (prismatic, free)
   std::vector<char> kept_;      ///< per body: a keep body in its subtree
   std::vector<char> reached_;   ///< per body, last kinematics()
