@@ -40,10 +40,7 @@ void IntegratorWorkspace::integrate(const Model& model, const VecX& q, const Vec
       model.joints[r.body].integrate(q.data() + r.iq, v.data() + r.iv, dt, qout.data() + r.iq);
       continue;
     }
-    const double* qi = q.data() + r.iq;
-    const double* vi = v.data() + r.iv;
-    double* qo = qout.data() + r.iq;
-    for (int k = 0; k < r.n; ++k) qo[k] = qi[k] + vi[k] * dt;  // (Joint::integrate's loop)
+    addScaledDoubles(q.data() + r.iq, v.data() + r.iv, dt, r.n, qout.data() + r.iq);  // (Joint::integrate's sums)
   }
 }
 

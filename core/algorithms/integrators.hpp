@@ -11,6 +11,7 @@
 #pragma once
 
 #include "core/multibody/model.hpp"
+#include "core/spatial/array_ops.hpp"
 
 namespace anthrodyn {
 
@@ -42,7 +43,7 @@ struct IntegratorWorkspace {
 template <class FD>
 void stepSemiImplicitEuler(const Model& model, IntegratorWorkspace& w, VecX& q, VecX& v, double dt, FD&& fd) {
   fd(q, v, w.a[0]);
-  v += dt * w.a[0];
+  addScaledDoubles(v.data(), w.a[0].data(), dt, model.nv, v.data());  // v += dt a
   w.integrate(model, q, v, dt, q);
 }
 
@@ -58,7 +59,7 @@ void stepRK4(const Model& model, IntegratorWorkspace& w, VecX& q, VecX& v, doubl
       w.vs = w.v0;
     } else {
       w.u = (c[s] * dt) * w.du[s - 1];
-      w.vs = w.v0 + (c[s] * dt) * w.a[s - 1];
+      addScaledDoubles(w.v0.data(), w.a[s - 1].data(), c[s] * dt, model.nv, w.vs.data());  // v0 + c dt a
       w.integrate(model, w.q0, w.u, 1.0, w.qs);
     }
     fd(w.qs, w.vs, w.a[s]);

@@ -4,7 +4,7 @@
 
 #include "core/algorithms/crba.hpp"
 #include "core/algorithms/rnea.hpp"
-#include "core/spatial/copy.hpp"
+#include "core/spatial/array_ops.hpp"
 
 namespace anthrodyn {
 

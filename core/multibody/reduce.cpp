@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "core/spatial/copy.hpp"
+#include "core/spatial/array_ops.hpp"
 
 namespace anthrodyn {
 

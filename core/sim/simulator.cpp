@@ -24,7 +24,7 @@
 #include "core/contact/rigid_step.hpp"
 #include "core/multibody/reduce.hpp"
 #include "core/sim/step_outputs.hpp"
-#include "core/spatial/copy.hpp"
+#include "core/spatial/array_ops.hpp"
 
 namespace anthrodyn {
 
@@ -34,9 +34,9 @@ constexpr double kStageTime[4] = {0.0, 0.5, 0.5, 1.0};  // RK4 stage times / dt
 
 /// Index of the first non-finite entry of x, or -1.
 int firstNonFinite(const VecX& x) {
-  // x * 0 is (+-)0 for a finite x and NaN for an infinite or NaN one: one branch-free pass
-  // (Eigen's vectorised sum), and the search for the index only when something is not finite.
-  if ((x.array() * 0.0).sum() == 0.0) return -1;
+  // One branch-free pass (array_ops.hpp), and the search for the index only when something is
+  // not finite.
+  if (allFiniteDoubles(x.data(), static_cast<int>(x.size()))) return -1;
   for (int k = 0; k < x.size(); ++k)
     if (!std::isfinite(x[k])) return k;
   return -1;

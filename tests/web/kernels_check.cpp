@@ -24,6 +24,9 @@
 // terms, max (|Dp| + |K_l| |L| |K_l|^T + |K| |sigma^-1| |K|^T), K_l = [rx; 1], |L| =
 // |E|^T |Sl| |E|.
 //
+// The step's array kernels (core/spatial/array_ops.hpp: copies, y + a x, the finite check)
+// against plain loops, bit for bit (checkArrayOps).
+//
 // Eigen's own products on its SSE2 packets (the SIMD build compiles Eigen with -msse2,
 // wasm/CMakeLists.txt): a result written back over its operand, t = R v; v = t, against plain
 // loops, for the fixed sizes where a packet and a scalar tail meet (3) and a whole number of
@@ -40,12 +43,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
 
 #include "core/algorithms/aba_kernels.hpp"
 #include "core/lagrange/lagrange_kernels.hpp"
+#include "core/spatial/array_ops.hpp"
 
 namespace {
 
@@ -266,6 +271,58 @@ void checkEigenInPlace() {
   w.report();
 }
 
+
+/// The step's array kernels (core/spatial/array_ops.hpp) against plain loops, bit for bit,
+/// for every length 0..41 (whole packets and a scalar tail): copyDoubles and addScaledDoubles
+/// (out of place, and in place over either operand) must leave the entry past n alone;
+/// allFiniteDoubles must be false with one NaN or infinity at any position and true for
+/// finite extremes (-0, the smallest subnormal, +-DBL_MAX).
+void checkArrayOps() {
+  int bad = 0;
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::uniform_int_distribution<int> expo(-30, 30);
+  for (int n = 0; n <= 41; ++n)
+    for (int t = 0; t < 20; ++t) {
+      double x[42], y[42], out[42], ref[42];
+      for (int k = 0; k < 42; ++k) {
+        x[k] = std::ldexp(U(rng), expo(rng));
+        y[k] = std::ldexp(U(rng), expo(rng));
+      }
+      const double a = std::ldexp(U(rng), expo(rng));
+      const double sentinel = 12345.0;
+      std::fill(out, out + 42, sentinel);
+      copyDoubles(x, n, out);
+      for (int k = 0; k < 42; ++k) bad += !same(out[k], k < n ? x[k] : sentinel);
+      for (int k = 0; k < n; ++k) ref[k] = x[k] + y[k] * a;
+      std::fill(out, out + 42, sentinel);
+      addScaledDoubles(x, y, a, n, out);
+      for (int k = 0; k < 42; ++k) bad += !same(out[k], k < n ? ref[k] : sentinel);
+      double xi[42], yi[42];
+      std::copy(x, x + 42, xi);
+      std::copy(y, y + 42, yi);
+      addScaledDoubles(xi, y, a, n, xi);  // out = x
+      addScaledDoubles(x, yi, a, n, yi);  // out = y
+      for (int k = 0; k < 42; ++k) bad += !same(xi[k], k < n ? ref[k] : x[k]) + !same(yi[k], k < n ? ref[k] : y[k]);
+      bad += !allFiniteDoubles(x, n);
+      const double extremes[] = {-0.0, 4.9406564584124654e-324, 1.7976931348623157e308, -1.7976931348623157e308};
+      for (int k = 0; k < n; ++k) {
+        const double keep = x[k];
+        for (double e : extremes) {
+          x[k] = e;
+          bad += !allFiniteDoubles(x, n);
+        }
+        for (double e : {nan, inf, -inf}) {
+          x[k] = e;
+          bad += allFiniteDoubles(x, n);
+        }
+        x[k] = keep;
+      }
+    }
+  std::printf("%-34s %s\n", "copy, addScaled, allFinite", bad == 0 ? "bit for bit the plain loops: ok" : "FAIL");
+  if (bad) ++failures;
+}
+
 }  // namespace
 
 int main() {
@@ -285,6 +342,7 @@ int main() {
   std::printf("Eigen's SSE2 packets: NO (the SIMD build compiles Eigen with -msse2)\n");
   ++failures;
 #endif
+  checkArrayOps();
   checkEigenInPlace<2>();
   checkEigenInPlace<3>();
   checkEigenInPlace<6>();
