@@ -783,4 +783,66 @@ TEST(SimulatorControl, LockingUnderGravityConservesMomentum) {
   }
 }
 
+// While the controls do not depend on the state (free, torque, locked, acceleration modes) and
+// the limits are off, a step reuses the last evaluation's targets (simulator.cpp evaluate).
+// Every change of a control, and limits switched on and off, must show in the next step:
+// each step's acceleration is that of a new Simulator given the same state and controls.
+TEST(SimulatorControl, EveryStepSeesTheCurrentControls) {
+  const Model human = buildHuman(HumanParams{});
+  struct Command {
+    int dof;
+    ControlMode mode;
+    double target;
+  };
+  std::vector<Command> commands;
+  const int a = human.dofIndex("r_knee_flexion"), b = human.dofIndex("l_elbow_flexion"),
+            c = human.dofIndex("r_hip_flexion");
+  ASSERT_GE(a, 0);
+  ASSERT_GE(b, 0);
+  ASSERT_GE(c, 0);
+  ASSERT_TRUE(std::isfinite(human.upper[b]));
+  Simulator sim(human);
+  sim.setIntegrator(IntegratorType::SemiImplicitEuler);
+  sim.setLimitsEnabled(false);
+  VecX q = human.neutral(), v = VecX::Zero(human.nv);
+  q[human.qIndexOfDof(b)] = human.upper[b] + 0.05;  // beyond its bound, moving on: a limit engages
+  v[b] = 0.5;
+  sim.setState(q, v);
+  auto expectFreshAcceleration = [&](const char* what) {
+    Simulator fresh(human);
+    fresh.setIntegrator(IntegratorType::SemiImplicitEuler);
+    fresh.setLimitsEnabled(sim.limitsEnabled());
+    for (const Command& k : commands) fresh.setControl(k.dof, k.mode, k.target);
+    fresh.setState(sim.q(), sim.v());
+    fresh.step(1);
+    sim.step(1);
+    EXPECT_LT(relDiff(sim.acceleration(), fresh.acceleration()), 1e-10) << what;
+  };
+  auto command = [&](int dof, ControlMode mode, double target) {
+    commands.push_back({dof, mode, target});
+    sim.setControl(dof, mode, target);
+  };
+  expectFreshAcceleration("all free");
+  command(a, ControlMode::Torque, 5.0);
+  expectFreshAcceleration("torque 5");
+  command(a, ControlMode::Torque, -3.0);
+  expectFreshAcceleration("torque -3");
+  command(c, ControlMode::Acceleration, 2.0);
+  expectFreshAcceleration("acceleration 2");
+  command(c, ControlMode::Acceleration, -1.0);
+  expectFreshAcceleration("acceleration -1");
+  command(c, ControlMode::Free, 0.0);
+  expectFreshAcceleration("free again");
+  command(c, ControlMode::Velocity, 0.5);
+  expectFreshAcceleration("velocity");
+  command(c, ControlMode::Torque, 1.0);
+  expectFreshAcceleration("torque after velocity");
+  sim.setLimitsEnabled(true);
+  expectFreshAcceleration("limits on");
+  EXPECT_GT(sim.prescribedDofs(), 0) << "the limit must be engaged";
+  sim.setLimitsEnabled(false);
+  expectFreshAcceleration("limits off again");
+  EXPECT_EQ(sim.prescribedDofs(), 0);
+}
+
 }  // namespace

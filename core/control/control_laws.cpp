@@ -77,6 +77,12 @@ int controlAccelerations(const Controls& controls, const ReducedModel& r, const 
   return -1;
 }
 
+bool stateIndependent(const Controls& controls) {
+  for (ControlMode m : controls.mode)
+    if (m == ControlMode::Velocity || m == ControlMode::Angle) return false;
+  return true;
+}
+
 int maxPrescribedDofs(const Controls& controls, const ReducedModel& r, bool limits_on) {
   int bound = 0;
   for (int k = 0; k < r.model.nv; ++k) {

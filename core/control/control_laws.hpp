@@ -51,6 +51,11 @@ struct Controls {
 int controlAccelerations(const Controls& controls, const ReducedModel& r, const VecX& q, const VecX& v, double t,
                          double T, DofTargets& out);
 
+/// Do controlAccelerations' outputs depend on neither the state nor the time? True when every
+/// mode is Free, Torque, Locked or Acceleration (Velocity and Angle track the state): then one
+/// evaluation's targets hold for every later one until the controls change.
+bool stateIndependent(const Controls& controls);
+
 /// Upper bound on the reduced DOFs one evaluation can prescribe: prescribed modes,
 /// kept-locked DOFs and, with limits on, DOFs with a finite range-of-motion bound (they may
 /// engage). Sizes the test-force solver.

@@ -77,6 +77,9 @@ struct ReducedStage {
   PrescribedDynamics dynamics;
   LimitActiveSet limits;
   DofTargets targets;
+  /// Impl::controls_version of the controls `targets` were computed from while they did not
+  /// depend on the state (evaluate reuses them), else -1 (none yet, or limits changed them).
+  long targets_version = -1;
   ExternalForces fext;
   VecX q, v;  ///< the reduced state being integrated
   ContactStage contact;
@@ -117,6 +120,8 @@ struct Simulator::Impl {
   bool limits_on = true;
   double T_track = 0.05;
   Controls controls;
+  long controls_version = 0;   // counts the changes of controls (controlsChanged)
+  bool controls_static = true;  // stateIndependent(controls)
   std::vector<PointForce> ext;
   int nlocked = 0;
   Ground ground;
@@ -246,8 +251,14 @@ struct Simulator::Impl {
   const ExternalForces* evaluate(const VecX& qs, const VecX& vs, double ts, bool record, VecX& a,
                                  bool with_contact = true) {
     ReducedStage& s = *red;
-    const int bad = controlAccelerations(controls, s.r, qs, vs, ts, trackingT(), s.targets);
-    if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
+    // The targets of the controls; the last ones if they hold (stateIndependent) and nothing
+    // else wrote into them since: the limits do (engage, pivot).
+    if (!(controls_static && s.targets_version == controls_version)) {
+      const int bad = controlAccelerations(controls, s.r, qs, vs, ts, trackingT(), s.targets);
+      if (bad >= 0) fail("the angle trajectory gave a non-finite target", bad);
+      s.targets_version = controls_version;
+    }
+    if (limits_on) s.targets_version = -1;
     const int candidates = limits_on ? s.limits.engage(s.r.model, qs, vs, limitT(), s.targets) : 0;
     GroupForceSource* source;  // the contacts inside the solve (or nullptr)
     const ExternalForces* fe = reducedExternalForces(qs, vs, record, with_contact, source);
@@ -354,6 +365,12 @@ struct Simulator::Impl {
     t += dt;
   }
 
+  /// After any change of `controls`.
+  void controlsChanged() {
+    ++controls_version;
+    controls_static = stateIndependent(controls);
+  }
+
   void checkDof(int dof, const char* what) const {
     if (dof < 0 || dof >= full.nv)
       throw std::invalid_argument(std::string(what) + ": DOF index " + std::to_string(dof) + " must be in [0, " +
@@ -448,6 +465,7 @@ void Simulator::setControl(int dof, ControlMode mode, double target) {
   s.controls.mode[dof] = mode;
   s.controls.target[dof] = nowLocked ? 0.0 : target;
   s.controls.trajectory[dof] = nullptr;
+  s.controlsChanged();
   if (wasLocked != nowLocked) {
     s.dirty = true;  // rebuilt once before the next step (a batch of locks costs one rebuild)
     s.nlocked += nowLocked ? 1 : -1;
@@ -464,6 +482,7 @@ void Simulator::setAngleTrajectory(int dof, std::function<double(double)> angle_
                                 "\" gives a non-finite angle at t = " + std::to_string(s.t));
   setControl(dof, ControlMode::Angle, a0);  // checks the DOF, unlocks if needed
   s.controls.trajectory[dof] = std::move(angle_of_t);
+  s.controlsChanged();
 }
 
 ControlMode Simulator::controlMode(int dof) const {
