@@ -30,6 +30,14 @@ endforeach()
 
 option(ANTHRODYN_WASM_SIMD "Compile the WebAssembly module and its core with -msimd128" ON)
 set(ANTHRODYN_WASM_BASE_FLAGS -fwasm-exceptions)  # without SIMD: the scalar comparison build below
+# ANTHRODYN_WASM_LTO (default ON): link-time optimisation of the core with whatever links it
+# (-flto at compile and link: the module is optimised as one program, so the simulator's step
+# inlines across the core's files as the native build's does within them). One-human Euler
+# step in the module: about 2 % faster (docs/benchmarks.md "Ninth round").
+option(ANTHRODYN_WASM_LTO "Link-time optimisation of the WebAssembly module and its core" ON)
+if(ANTHRODYN_WASM_LTO)
+  list(APPEND ANTHRODYN_WASM_BASE_FLAGS -flto)
+endif()
 set(ANTHRODYN_WASM_FLAGS ${ANTHRODYN_WASM_BASE_FLAGS})
 set(_wasm_simd_flags "")
 if(ANTHRODYN_WASM_SIMD)
@@ -99,8 +107,10 @@ anthrodyn_wasm_core(anthrodyn_core_wasm "${ANTHRODYN_WASM_FLAGS}")
 # (without it the stand of 100 humans steps 4-5 % slower in the browser). docs/benchmarks.md
 # "Eigen's SSE2 packets in WebAssembly".
 if(ANTHRODYN_WASM_SIMD)
+  # (-fno-lto: under link-time optimisation the vectorizers run at link time, on the whole
+  # program, where a file's own flag no longer reaches; this file stays an ordinary object.)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/core/multibody/reduce.cpp
-                              PROPERTIES COMPILE_OPTIONS -fno-slp-vectorize)
+                              PROPERTIES COMPILE_OPTIONS "-fno-slp-vectorize;-fno-lto")
 endif()
 anthrodyn_wasm_module(anthrodyn_wasm anthrodyn_core_wasm anthrodyn "${ANTHRODYN_WASM_FLAGS}" -sENVIRONMENT=web)
 
