@@ -10,6 +10,7 @@
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
 #include "core/multibody/joint.hpp"
+#include "core/spatial/array_ops.hpp"
 #include "core/spatial/cholesky.hpp"
 
 namespace anthrodyn::detail {
@@ -110,7 +111,7 @@ __attribute__((noinline)) inline void generalVelocityStep(const Joint& J, const 
   if (!P) {  // a root: its own body frame
     B.R.setIdentity();
     B.d.setZero();
-    std::copy(S.data(), S.data() + 6 * n, B.S);
+    copyDoubles(S.data(), 6 * n, B.S);  // (std::copy: a call to memmove in WebAssembly)
     B.v = vJ;
     B.c = cJ;  // + v x vJ = vJ x vJ = 0
     const Transform Xup = code.tree_rotation ? Xj * Xt : Transform(Xj.E, Xt.r + Xj.r);
