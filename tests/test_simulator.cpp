@@ -207,6 +207,40 @@ TEST(Simulator, NonFiniteStateStopsTheStepAndKeepsTheLastGoodState) {
   EXPECT_EQ(sim->v(), v);
 }
 
+// A step whose integration overflows (finite accelerations, a coordinate pushed past the
+// largest double) must fail and leave the state it started from, both when the step integrates the
+// state in place (nothing welded) and when it integrates the reduced copy (a DOF locked), with
+// either integrator. A slider (no velocity products: its huge velocity gives finite
+// accelerations) carries a pendulum.
+TEST(Simulator, AnOverflowingIntegrationKeepsTheStartState) {
+  Model m;
+  const Inertia I = Inertia::fromMassComInertia(0.5, Vec3(0.0, 0.0, -0.3), 0.05 * Mat3::Identity());
+  const int slider = m.addBody(-1, Joint::prismatic(Vec3::UnitZ()), Transform(), I, "slider", "slide");
+  m.addBody(slider, Joint::revolute(Vec3::UnitX()), Transform(), I, "pendulum", "swing");
+  for (bool lock : {false, true})
+    for (IntegratorType it : {IntegratorType::SemiImplicitEuler, IntegratorType::RK4}) {
+      const std::string what = std::string(lock ? "reduced copy, " : "in place, ") + integratorName(it);
+      Simulator sim(m);
+      sim.setIntegrator(it);
+      if (lock) sim.setControl(1, ControlMode::Locked, 0.0);
+      VecX q(2), v(2);
+      q << 1.797e308, 0.0;
+      v << 1e308, 0.0;
+      sim.setState(q, v);
+      const VecX q0 = sim.q(), v0 = sim.v();
+      try {
+        sim.step(1);
+        ADD_FAILURE() << what << ": expected std::runtime_error";
+      } catch (const std::runtime_error& e) {
+        // (Euler: the integration; RK4 already evaluates a stage at the overflowed position)
+        EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << what << ": " << e.what();
+      }
+      EXPECT_EQ(sim.q(), q0) << what;
+      EXPECT_EQ(sim.v(), v0) << what;
+      EXPECT_EQ(sim.time(), 0.0) << what;
+    }
+}
+
 // ---- control ------------------------------------------------------------------------
 
 namespace {

@@ -347,21 +347,35 @@ struct Simulator::Impl {
   void stepOnce() {
     ReducedStage& s = *red;
     solves_step = 0;
-    gatherState(s.r, q, v, s.q, s.v);
     out.startStep(q, v);
+    // With nothing welded the reduced state is the full one: the step integrates q and v in
+    // place, and a step that fails puts back the start state `out` keeps. Else it integrates
+    // the reduced copy and scatters it back when the step succeeds.
+    const bool in_place = s.r.identity;
+    if (!in_place) gatherState(s.r, q, v, s.q, s.v);
+    VecX& xq = in_place ? q : s.q;
+    VecX& xv = in_place ? v : s.v;
     int stage = 0;
     auto fd = [&](const VecX& qs, const VecX& vs, VecX& a) {
       const double ts = t + (integ == IntegratorType::RK4 ? kStageTime[stage & 3] : 0.0) * dt;
       evaluate(qs, vs, ts, stage == 0, a);
       ++stage;
     };
-    anthrodyn::step(integ, s.r.model, s.ws, s.q, s.v, dt, fd);
-    inherit_depths = contact.model == ContactModel::Compliant && s.contact.active(ground, contact);
-    fresh = false;
-    const int bad = firstNonFinite(s.q);
-    if (bad >= 0) fail("integration gave a non-finite configuration", dofOfCoordinate(s.r.model, bad));
-    checkFinite(s.v, "integration gave a non-finite velocity");
-    scatterState(s.r, s.q, s.v, q, v);
+    try {
+      anthrodyn::step(integ, s.r.model, s.ws, xq, xv, dt, fd);
+      inherit_depths = contact.model == ContactModel::Compliant && s.contact.active(ground, contact);
+      fresh = false;
+      const int bad = firstNonFinite(xq);
+      if (bad >= 0) fail("integration gave a non-finite configuration", dofOfCoordinate(s.r.model, bad));
+      checkFinite(xv, "integration gave a non-finite velocity");
+    } catch (...) {
+      if (in_place) {
+        q = out.startQ();
+        v = out.startV();
+      }
+      throw;
+    }
+    if (!in_place) scatterState(s.r, s.q, s.v, q, v);
     t += dt;
   }
 

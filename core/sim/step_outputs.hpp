@@ -27,6 +27,9 @@ class StepOutputs {
   /// The external forces changed: the internal forces become stale.
   void invalidate() { forces_valid_ = false; }
 
+  /// The full state at the start of the last step (startStep; clear's state before one).
+  const VecX& startQ() const { return q_; }
+  const VecX& startV() const { return v_; }
   const VecX& acceleration() const { return qdd_; }
   int prescribedDofs() const { return prescribed_; }
   /// nv: the recorded generalized forces, with the holding torque (RNEA) at every DOF locked now.
