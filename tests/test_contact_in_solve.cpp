@@ -84,6 +84,10 @@ TEST(ContactInSolve, GivesTheStageRoutesContactsForcesAndAccelerations) {
       std::vector<char> prescribed(m.nv, 0);
       std::bernoulli_distribution half(0.5);
       for (int k = 0; k < m.nv; ++k) prescribed[k] = half(rng);
+      if (trial % 3 == 1) {  // the second human with nothing prescribed: aba's passes for its group
+        const int b = d_in.groups[1], e = d_in.groups[2];
+        std::fill(prescribed.begin() + m.idx_v[b], prescribed.begin() + (e < m.nbodies() ? m.idx_v[e] : m.nv), 0);
+      }
       const VecX tau = test::randomVector(rng, m.nv, 20.0), qdd_des = test::randomVector(rng, m.nv, 5.0);
       for (char p : prescribed) prescribed_total += p;
       // the stage's route

@@ -88,6 +88,43 @@ TEST(Hybrid, NothingPrescribedIsAba) {
   EXPECT_EQ(ws.tau, tau);
 }
 
+// A group of trees with nothing prescribed takes aba's passes inside hybridDynamics
+// (hybrid.cpp): a forest of three well-conditioned random trees (as above) with the prescribed
+// DOFs in some trees only, and in none, against the dense partitioned solve, with external
+// forces.
+TEST(Hybrid, TreesWithNothingPrescribedMatchTheDenseReference) {
+  std::mt19937 rng(21);
+  const Model tree = makeRandomTree(rng, 12);
+  std::vector<Model> trees(3, tree);
+  for (int t = 0; t < 3; ++t) {  // (names unique across the forest)
+    for (auto* names : {&trees[t].body_names, &trees[t].joint_names, &trees[t].dof_names})
+      for (std::string& n : *names) n = std::to_string(t) + "/" + n;
+  }
+  const Model model = Model::concatenate(trees);
+  Data data(model);
+  ASSERT_EQ(data.groups.size(), 4u) << "one group per tree";
+  const int per = model.nv / 3;
+  ExternalForces fext(model.nbodies());
+  for (auto& f : fext) f = randomVector(rng, 6);
+  // which trees have prescribed DOFs: bit t of `mask` for tree t
+  for (int mask : {0, 1, 2, 5, 6, 7}) {
+    HybridWorkspace ws(model);
+    const VecX q = model.randomConfiguration(rng), v = randomVector(rng, model.nv);
+    const VecX tau = randomVector(rng, model.nv, 10.0), qdd_des = randomVector(rng, model.nv, 5.0);
+    std::vector<char> P(model.nv, 0);
+    for (int t = 0; t < 3; ++t)
+      if (mask & (1 << t)) {
+        const auto sub = randomSubset(rng, per, 1 + static_cast<int>(rng() % per));
+        for (int k = 0; k < per; ++k) P[t * per + k] = sub[k];
+      }
+    hybridDynamics(model, data, ws, q, v, tau, qdd_des, P, &fext);
+    VecX qdd_ref, tau_ref;
+    denseHybrid(model, q, v, tau, qdd_des, P, &fext, qdd_ref, tau_ref);
+    EXPECT_LT(relDiff(ws.qdd, qdd_ref), 1e-9) << "mask " << mask;
+    EXPECT_LT(relDiff(ws.tau, tau_ref), 1e-9) << "mask " << mask;
+  }
+}
+
 TEST(Hybrid, AllDofsPrescribedIsRnea) {
   std::mt19937 rng(13);
   const Model model = makeHumanoidTree();

@@ -31,6 +31,8 @@
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
 
+#include "core/algorithms/group_forces.hpp"
+
 namespace anthrodyn {
 
 /// qdd = M^-1 (tau - C v - g + J^T fext).  q: nq, v: nv, tau: nv, fext: nbodies (body
@@ -44,9 +46,15 @@ namespace detail {
 /// Passes 1 and 2 of aba for the bodies [b, e) of one group (Data::groups): leaves the
 /// articulated-body factorisation (R, d, S, IA, U, Dinv, u, pA per body) in data.scratch
 /// (entry i - b for body i), as aba does before its pass 3. Used by aba and by the O(N)
-/// impulse response of core/contact/delassus.hpp (RBDA sec. 7.3, the same IA, U, D reused).
+/// impulse response of core/contact/delassus.hpp (RBDA sec. 7.3, the same IA, U, D reused),
+/// and by hybridDynamics for a group with nothing prescribed. source: called for group g after
+/// pass 1 (group_forces.hpp).
 void abaFactorGroup(const Model& model, Data& data, int b, int e, const VecX& q, const VecX& v, const VecX& tau,
-                    const ExternalForces* fext, const Motion& a0, int part = 0);
+                    const ExternalForces* fext, const Motion& a0, int part = 0, GroupForceSource* source = nullptr,
+                    int g = 0);
+/// Pass 3 of aba for the bodies [b, e) of a group after abaFactorGroup (scratch W, entry i - b
+/// for body i): the accelerations into qdd (entries model.idx_v of the group's bodies).
+void abaAccelerationGroup(const Model& model, ArticulatedBody* W, int b, int e, double* qdd);
 }  // namespace detail
 
 }  // namespace anthrodyn

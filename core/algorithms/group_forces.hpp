@@ -65,4 +65,21 @@ class GroupForceSource {
   virtual void groupForces(int g, GroupPoses& poses) = 0;
 };
 
+namespace detail {
+/// After pass 1 of the bodies [b, e) of group g (scratch W, entry i - b for body i; parent
+/// before child): each body's origin from its tree root's (B.o) and the root's entry
+/// (B.root), then `source`'s forces into the bias forces (aba's and hybridDynamics' call).
+inline void addGroupForces(const Model& model, ArticulatedBody* W, int b, int e, GroupForceSource& source, int g) {
+  for (int i = b; i < e; ++i) {
+    ArticulatedBody& B = W[i - b];
+    const int p = model.parent[i];
+    const ArticulatedBody* P = p < 0 ? nullptr : W + (p - b);
+    B.o = P ? Vec3(P->o + B.d) : Vec3::Zero();
+    B.root = P ? P->root : i - b;
+  }
+  GroupPoses poses(W, b);
+  source.groupForces(g, poses);
+}
+}  // namespace detail
+
 }  // namespace anthrodyn

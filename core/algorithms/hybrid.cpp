@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "core/algorithms/aba.hpp"
 #include "core/algorithms/aba_steps.hpp"
 #include "core/multibody/dispatch.hpp"
 
@@ -48,8 +49,6 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     ArticulatedBody& B = W[i - b];
     const ArticulatedBody* P = parentOf(i);
     detail::velocityStep(model, data.joint_code[i], B, P, i, q, v, a0);
-    B.o = P ? Vec3(P->o + B.d) : Vec3::Zero();  // (GroupPoses)
-    B.root = P ? P->root : i - b;
     const int nvi = model.joints[i].nv, k0 = model.idx_v[i];
     int nf = 0;
     for (int k = 0; k < nvi; ++k) nf += !prescribed[k0 + k];
@@ -69,10 +68,7 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     B.n = nf;
   }
   if (fext) detail::externalForceStep(model, W, b, e, *fext);
-  if (source) {  // the state's own forces from pass 1's poses (group_forces.hpp)
-    GroupPoses poses(W, b);
-    source->groupForces(g, poses);
-  }
+  if (source) addGroupForces(model, W, b, e, *source, g);  // the state's own forces (group_forces.hpp)
   // Pass 2 (leaves to root): articulated inertias with only the force DOFs projected out.
   for (int i = e - 1; i >= b; --i) {
     ArticulatedBody& B = W[i - b];
@@ -108,11 +104,22 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
   // One group of whole trees at a time through all passes, in each tree's reference frame,
   // per-body state in its thread's scratch (entry i - b for body i), as in aba().
   const int groups = static_cast<int>(data.groups.size()) - 1;
-  ws.qdd = qdd_des;  // the prescribed DOFs' accelerations; pass 3 writes the force DOFs'
+  copyDoubles(qdd_des.data(), model.nv, ws.qdd.data());  // the prescribed DOFs'; pass 3 writes the force DOFs'
   forEachPart(data.workers, groups, [&](int g0, int g1, int part) {
     for (int g = g0; g < g1; ++g) {
       const int b = data.groups[g], e = data.groups[g + 1];
       ArticulatedBody* W = data.scratchOf(part);
+      // A group with nothing prescribed is aba's: its passes, without the hybrid bookkeeping
+      // (column order, rigid subtrees), and its applied forces are its tau.
+      const int v0 = model.idx_v[b], v1 = e < model.nbodies() ? model.idx_v[e] : model.nv;
+      char any = 0;
+      for (int k = v0; k < v1; ++k) any |= prescribed[k];
+      if (!any) {
+        detail::abaFactorGroup(model, data, b, e, q, v, tau, fext, a0, part, source, g);
+        detail::abaAccelerationGroup(model, W, b, e, ws.qdd.data());
+        copyDoubles(tau.data() + v0, v1 - v0, ws.tau.data() + v0);
+        continue;
+      }
       auto parentOf = [&](int i) -> ArticulatedBody* {
         const int p = model.parent[i];
         return p < 0 ? nullptr : W + (p - b);

@@ -44,8 +44,8 @@ using MatD = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;   /
 struct ArticulatedBody {  // (field order: pass 1's outputs first, then pass 2's)
   Mat3 R = Mat3::Identity();  ///< body axes in the root's axes (columns)
   Vec3 d = Vec3::Zero();      ///< body origin - parent origin, root axes
-  /// hybridDynamics: body origin - the tree root's origin, root axes, and the scratch entry of
-  /// the tree root (pass 1; GroupPoses reads them)
+  /// with a GroupForceSource: body origin - the tree root's origin, root axes, and the scratch
+  /// entry of the tree root (after pass 1, detail::addGroupForces; GroupPoses reads them)
   Vec3 o = Vec3::Zero();
   int root = 0;
   /// a tree root: its body_X_world, the pose of the tree-aligned frames' axes (pass 1)
