@@ -11,6 +11,12 @@ namespace anthrodyn {
 namespace {
 /// ws.tau of a prescribed DOF whose force was not asked for (hybridDynamics, torques = false).
 const double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+
+/// S_k^T f, column k of B.S (an angular S has zero rows 3..5: s_k . n).
+inline double sDotForce(const ArticulatedBody& B, int k, const Force& f) {
+  if (B.angular) return Eigen::Map<const Vec3>(B.S + 6 * k).dot(f.head<3>());
+  return Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+}
 }  // namespace
 
 HybridWorkspace::HybridWorkspace(const Model& model) : qdd(VecX::Zero(model.nv)), tau(VecX::Zero(model.nv)) {}
@@ -53,8 +59,11 @@ void hybridFactorGroup(const Model& model, Data& data, int b, int e, const VecX&
     int nf = 0;
     for (int k = 0; k < nvi; ++k) nf += !prescribed[k0 + k];
     for (int k = 0, f = 0, p = nf; k < nvi; ++k) {
-      if (prescribed[k0 + k]) {
-        B.c.noalias() += Eigen::Map<const Motion>(B.S + 6 * k) * qdd_des[k0 + k];  // c' = c + S_P qdd_P
+      if (prescribed[k0 + k]) {  // c' = c + S_P qdd_P (an angular S: rows 3..5 are zero)
+        if (B.angular)
+          B.c.head<3>().noalias() += Eigen::Map<const Vec3>(B.S + 6 * k) * qdd_des[k0 + k];
+        else
+          B.c.noalias() += Eigen::Map<const Motion>(B.S + 6 * k) * qdd_des[k0 + k];
         B.col[p++] = k;
       } else {
         B.col[f++] = k;
@@ -139,7 +148,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
           }
           detail::startAcceleration(B, P);
           const Force f = B.Ic.apply(B.a) + B.pA;
-          for (int k = 0; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+          for (int k = 0; k < nvi; ++k) ws.tau[k0 + B.col[k]] = sDotForce(B, k, f);
           continue;
         }
         detail::startAcceleration(B, P);  // a' = X a_p + c' (a root: a0 in its frame + c')
@@ -156,7 +165,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
         if (B.n < nvi) {
           Force f;
           kernels::inertiaApply(B.IA.data(), B.a.data(), B.pA.data(), f.data());  // f_i = IA_i a_i + pA_i
-          for (int k = B.n; k < nvi; ++k) ws.tau[k0 + B.col[k]] = Eigen::Map<const Motion>(B.S + 6 * k).dot(f);
+          for (int k = B.n; k < nvi; ++k) ws.tau[k0 + B.col[k]] = sDotForce(B, k, f);
         }
       }
     }
