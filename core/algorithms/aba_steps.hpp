@@ -41,6 +41,14 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
               m[2] * v[0] + m[5] * v[1] + m[8] * v[2]);
 }
 
+/// I v of a rigid-body inertia (Inertia::apply: [Ibar w + h x u; m u - h x w]), plain
+/// scalar code (mul, cross): Eigen's 3 x 3 product and cross product on SSE2 packets cost the
+/// module more than the 24 products.
+EIGEN_ALWAYS_INLINE Force inertiaTimes(const Inertia& I, const Motion& v) {
+  const Vec3 w = v.head<3>(), u = v.tail<3>();
+  return spatial(mul(I.Ibar, w) + cross(I.h, u), I.m * u - cross(I.h, w));
+}
+
 /// The rigid-body inertia I (body coordinates, about the body origin) in the body's
 /// tree-aligned frame, axes R: the same point, rotated axes (RBDA eq. 2.66 with r = 0),
 /// Ibar' = R Ibar R^T into Ib and h' = R h into h (m is unchanged). principal
@@ -343,7 +351,7 @@ EIGEN_ALWAYS_INLINE void shiftedInertia(const Inertia& I, const Vec3& d, double&
 /// to its IA as a 6 x 6; pA_p += X^T pa = [n + d x f; f]. The same sums as rigidToParent on the
 /// 6 x 6 form, in a different order.
 EIGEN_ALWAYS_INLINE void rigidCompositeToParent(const ArticulatedBody& B, ArticulatedBody& P) {
-  const Force pa = B.pA + B.Ic.apply(B.c);
+  const Force pa = B.pA + inertiaTimes(B.Ic, B.c);
   double m;
   Mat3 Ib;
   Vec3 h;

@@ -147,7 +147,7 @@ void hybridDynamics(const Model& model, Data& data, HybridWorkspace& ws, const V
             continue;
           }
           detail::startAcceleration(B, P);
-          const Force f = B.Ic.apply(B.a) + B.pA;
+          const Force f = detail::inertiaTimes(B.Ic, B.a) + B.pA;
           for (int k = 0; k < nvi; ++k) ws.tau[k0 + B.col[k]] = sDotForce(B, k, f);
           continue;
         }
