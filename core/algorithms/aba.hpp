@@ -28,10 +28,9 @@
 // reads q, v, tau and writes qdd only (data.hpp lists what each algorithm leaves in Data).
 #pragma once
 
+#include "core/algorithms/group_forces.hpp"
 #include "core/multibody/data.hpp"
 #include "core/multibody/forces.hpp"
-
-#include "core/algorithms/group_forces.hpp"
 
 namespace anthrodyn {
 

@@ -41,9 +41,9 @@ EIGEN_ALWAYS_INLINE Vec3 mul(const Mat3& M, const Vec3& v) {
               m[2] * v[0] + m[5] * v[1] + m[8] * v[2]);
 }
 
-/// I v of a rigid-body inertia (Inertia::apply: [Ibar w + h x u; m u - h x w]), plain
-/// scalar code (mul, cross): Eigen's 3 x 3 product and cross product on SSE2 packets cost the
-/// module more than the 24 products.
+/// I v of a rigid-body inertia (Inertia::apply: [Ibar w + h x u; m u - h x w]) in plain
+/// scalar code (mul, cross): the rigid subtrees of hybrid dynamics ran ~2.5 % faster with it in
+/// the module (docs/benchmarks.md, "Ninth round").
 EIGEN_ALWAYS_INLINE Force inertiaTimes(const Inertia& I, const Motion& v) {
   const Vec3 w = v.head<3>(), u = v.tail<3>();
   return spatial(mul(I.Ibar, w) + cross(I.h, u), I.m * u - cross(I.h, w));
