@@ -10,7 +10,8 @@
 //    "batches":15,"calls":64,"out0":...}
 // ns = median over `batches` batches of the CPU time of one call (each batch = `calls`
 // consecutive calls, `calls` chosen so a batch takes >= 20 ms, 2 ms with --quick, after a
-// warm-up of 0.2 s, 0.02 s with --quick); min_ns =
+// warm-up of 0.2 s, with --quick too: under Node a shorter one times V8's baseline code for
+// the first K of a case, up to 5x the optimised time); min_ns =
 // the fastest batch; wall_ns = median wall time. CPU time because the machine is shared:
 // natively CLOCK_PROCESS_CPUTIME_ID, under Node process.cpuUsage() (user + system of the
 // whole Node process, so it includes V8's background compile threads; the median leaves
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
   }
   if (quick && humans.size() == 3 && humans[2] == 100) humans = {1, 10};
   const double batch_s = quick ? 0.002 : 0.020;
-  const double warmup_s = quick ? 0.02 : 0.2;
+  const double warmup_s = 0.2;  // (V8's tier-up: see above)
   const int batches = quick ? 3 : 15;
 
   int failures = 0;

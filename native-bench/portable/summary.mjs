@@ -126,6 +126,7 @@ if (!wasm.length) {
   lines.push('');
   lines.push(`wasm/native: geometric mean ${gmean(ratios).toFixed(2)}, range ${Math.min(...ratios).toFixed(2)}–${Math.max(...ratios).toFixed(2)}; ` +
     `target ≤ 1.4 on every case ${yes(Math.max(...ratios) <= 1.4)}` +
+    (quick ? ' in this quick run (3 batches of 2 ms on a shared machine: rough; a full run decides)' : '') +
     (sratios.length ? `; scalar build: geometric mean ${gmean(sratios).toFixed(2)}, range ${Math.min(...sratios).toFixed(2)}–${Math.max(...sratios).toFixed(2)}` : '') + '.');
 }
 lines.push('');
